@@ -1,0 +1,34 @@
+//! The micromouse firmware: the code that would be flashed on the thesis'
+//! LM3S615 (Cortex-M3, 50 MHz, 32 KB flash, 8 KB SRAM).
+//!
+//! `#![no_std]`, no allocation, integers only in the maze logic, and no
+//! knowledge of any simulator: a board (real or twin) senses walls and
+//! drives the moves this crate decides.
+//!
+//! - [`maze`]: cells, directions and the wall byte of thesis §3.
+//! - [`flood`]: the step map (flood fill) and the contour map of §4.
+//! - [`search`]: the search strategies and the search-run brain (§3.5–3.6).
+//! - [`path`]: fast-run plans, fewest cells and least time.
+#![no_std]
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod flood;
+pub mod maze;
+pub mod path;
+pub mod search;
+
+pub use flood::{StepMap, UNREACHABLE, Unknown};
+pub use maze::{Cell, CellSet, Dir, MAX_SIDE, Maze, Rel, Side};
+pub use path::MotionLimits;
+pub use search::{Brain, Decision, Move, Outcome, Phase, RouteKind, SearchConfig, Strategy, Walls};
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_whole_brain_fits_the_lm3s615_budget() {
+        // 8 KiB SRAM less 2 KiB of stack.
+        let size = core::mem::size_of::<crate::Brain>();
+        assert!(size <= 6 * 1024, "brain takes {size} bytes");
+    }
+}

@@ -1,0 +1,761 @@
+//! The search run: the maze brain that decides, cell by cell, where the
+//! mouse goes next (thesis §3.5–§3.6).
+//!
+//! The board senses the walls of the cell the mouse is in ([`Brain::sense`]),
+//! asks for the next move ([`Brain::decide`]) and drives it. The brain keeps
+//! its own map, the step maps, the dead-end and loop marks of §3.5.3–§3.5.4
+//! and the search tree for back-tracking, all in fixed arrays.
+
+use crate::flood::{StepMap, UNREACHABLE, Unknown};
+use crate::maze::{Cell, CellSet, Dir, MAX_CELLS, Maze, Rel, SizeError};
+use crate::path::{self, MotionLimits, TimePlan};
+
+/// A search strategy, selectable by name (see [`Strategy::from_name`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Strategy {
+    /// Depth-first: prefer straight, then right, then left; back-track
+    /// cell by cell along the path.
+    Dfs,
+    /// Breadth-first: visit the frontier level by level from the start,
+    /// walking over known cells between targets.
+    Bfs,
+    /// Flood + front-right-left: move to the lowest neighbour of the
+    /// optimistic step map, ties front, right, left; after the goal search
+    /// back to the start and repeat until the path is proven shortest.
+    FloodFrl,
+    /// Flood + centripetal rule (the thesis' choice): depth-first with the
+    /// quadrant table's preference towards the centre; go back to the last
+    /// branch cell over the shortest known path.
+    FloodCentripetal,
+    /// Reach the goal on the optimistic map, then explore only cells that
+    /// can still shorten the best known path until the optimistic and
+    /// pessimistic shortest paths agree, then return over known cells.
+    Optimal,
+}
+
+impl Strategy {
+    /// Every strategy, in the thesis' order, then `optimal`.
+    pub const ALL: [Strategy; 5] = [
+        Strategy::Dfs,
+        Strategy::Bfs,
+        Strategy::FloodFrl,
+        Strategy::FloodCentripetal,
+        Strategy::Optimal,
+    ];
+
+    /// The strategy's name on the command line and in scene files.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Strategy::Dfs => "dfs",
+            Strategy::Bfs => "bfs",
+            Strategy::FloodFrl => "flood-frl",
+            Strategy::FloodCentripetal => "flood-centripetal",
+            Strategy::Optimal => "optimal",
+        }
+    }
+
+    /// The strategy called `name`, if any.
+    pub fn from_name(name: &str) -> Option<Strategy> {
+        Strategy::ALL.into_iter().find(|s| s.name() == name)
+    }
+}
+
+/// Where the search run is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Phase {
+    /// Looking for the goal.
+    ToGoal,
+    /// `optimal`: exploring cells that may still shorten the path.
+    Explore,
+    /// `flood-frl`: searching back from the goal towards the start.
+    SearchBack,
+    /// Returning to the start over known cells.
+    ToStart,
+    /// Back at the start; the search is over.
+    Done,
+}
+
+/// How a search ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Outcome {
+    /// The goal was reached and the mouse is back at the start.
+    Solved,
+    /// The known walls prove that no path leads to the goal; the mouse is
+    /// back at the start.
+    NoPath,
+    /// The brain's own map leaves it no way on (it contradicts itself, as
+    /// after lost steps or a faulty sensor); the mouse stops where it is.
+    Stuck,
+}
+
+/// One move: turn by `turn`, then drive `cells` cells straight on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Move {
+    /// The turn made before driving, relative to the current heading.
+    pub turn: Rel,
+    /// Cells driven straight after the turn (at least 1).
+    pub cells: u8,
+}
+
+/// What the brain wants next.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Decision {
+    /// Make this move (the brain has already updated its position).
+    Go(Move),
+    /// The search is over.
+    Finished(Outcome),
+}
+
+/// The walls the sensors see around the current cell, relative to the
+/// mouse's heading (`true` = a wall).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Walls {
+    /// Wall on the left side.
+    pub left: bool,
+    /// Wall ahead.
+    pub front: bool,
+    /// Wall on the right side.
+    pub right: bool,
+}
+
+/// Where the search starts and ends, and how it looks for the goal.
+#[derive(Clone, Copy, Debug)]
+pub struct SearchConfig {
+    /// Maze width in cells.
+    pub width: usize,
+    /// Maze height in cells.
+    pub height: usize,
+    /// The start cell.
+    pub start: Cell,
+    /// The heading at the start.
+    pub heading: Dir,
+    /// The goal cells (any one of them ends the run).
+    pub goals: CellSet,
+    /// The search strategy.
+    pub strategy: Strategy,
+}
+
+/// A [`SearchConfig`] the brain cannot use.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ConfigError {
+    /// The maze size is outside 1..=32 on an axis.
+    Size(SizeError),
+    /// The start cell is outside the maze.
+    StartOutside,
+    /// There is no goal cell inside the maze.
+    NoGoal,
+}
+
+/// Which fast-run plan to follow.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RouteKind {
+    /// The fewest cells from the start to the goal.
+    FewestCells,
+    /// The least time under the motion limits (straights accelerate, turns
+    /// cost time).
+    LeastTime,
+}
+
+/// The maze-solving brain of the firmware.
+#[derive(Clone)]
+pub struct Brain {
+    maze: Maze,
+    goals: CellSet,
+    start: Cell,
+    strategy: Strategy,
+    pos: Cell,
+    heading: Dir,
+    phase: Phase,
+    no_path: bool,
+    cells_to_goal: Option<u32>,
+    moves: u32,
+    dead: CellSet,
+    backtrack_to: Option<Cell>,
+    has_parent: CellSet,
+    parents: [u8; MAX_CELLS / 4],
+    map: StepMap,
+    aux: StepMap,
+}
+
+/// Tie order for flood strategies: straight on first (fewer turns).
+const FRL: [Rel; 4] = [Rel::Front, Rel::Right, Rel::Left, Rel::Back];
+
+impl Brain {
+    /// A brain at the start of an unknown maze (only the outer walls known).
+    pub fn new(config: &SearchConfig) -> Result<Brain, ConfigError> {
+        let maze = Maze::new(config.width, config.height).map_err(ConfigError::Size)?;
+        if !maze.contains(config.start) {
+            return Err(ConfigError::StartOutside);
+        }
+        let mut goals = CellSet::new();
+        for g in config.goals.iter().filter(|&g| maze.contains(g)) {
+            goals.insert(g);
+        }
+        if goals.is_empty() {
+            return Err(ConfigError::NoGoal);
+        }
+        Ok(Brain {
+            maze,
+            goals,
+            start: config.start,
+            strategy: config.strategy,
+            pos: config.start,
+            heading: config.heading,
+            phase: Phase::ToGoal,
+            no_path: false,
+            cells_to_goal: None,
+            moves: 0,
+            dead: CellSet::new(),
+            backtrack_to: None,
+            has_parent: CellSet::new(),
+            parents: [0; MAX_CELLS / 4],
+            map: StepMap::new(),
+            aux: StepMap::new(),
+        })
+    }
+
+    /// The brain's map of the maze.
+    pub fn maze(&self) -> &Maze {
+        &self.maze
+    }
+
+    /// The goal cells.
+    pub fn goals(&self) -> &CellSet {
+        &self.goals
+    }
+
+    /// The start cell.
+    pub fn start(&self) -> Cell {
+        self.start
+    }
+
+    /// The strategy in use.
+    pub fn strategy(&self) -> Strategy {
+        self.strategy
+    }
+
+    /// The cell the brain believes the mouse is in.
+    pub fn position(&self) -> Cell {
+        self.pos
+    }
+
+    /// The heading the brain believes the mouse has.
+    pub fn heading(&self) -> Dir {
+        self.heading
+    }
+
+    /// The current phase of the search run.
+    pub fn phase(&self) -> Phase {
+        self.phase
+    }
+
+    /// Cells driven from the start to the first goal cell, once reached.
+    pub fn cells_to_goal(&self) -> Option<u32> {
+        self.cells_to_goal
+    }
+
+    /// Cells marked dead (dead-end corridors and closed loops, §3.5.3–4).
+    pub fn dead(&self) -> &CellSet {
+        &self.dead
+    }
+
+    /// The step map of the last flood the brain made (for display).
+    pub fn step_map(&self) -> &StepMap {
+        &self.map
+    }
+
+    /// Whether `cell` is a goal cell.
+    pub fn is_goal(&self, cell: Cell) -> bool {
+        self.goals.contains(cell)
+    }
+
+    /// Records the walls seen from the current cell. The side behind the
+    /// mouse is the one it came through, open unless it is the outer wall.
+    pub fn sense(&mut self, walls: Walls) {
+        let (pos, h) = (self.pos, self.heading);
+        self.maze.set_wall(pos, h.turn(Rel::Left), walls.left);
+        self.maze.set_wall(pos, h, walls.front);
+        self.maze.set_wall(pos, h.turn(Rel::Right), walls.right);
+        self.mark_dead_end();
+        self.mark_closed_loop();
+    }
+
+    /// Puts the mouse back at the start (a touch under the rules): the map
+    /// and the marks are kept, the search goes on from the start.
+    pub fn reset_to_start(&mut self, heading: Dir) {
+        self.pos = self.start;
+        self.heading = heading;
+        if self.phase != Phase::Done {
+            self.phase = if self.cells_to_goal.is_some() && self.strategy == Strategy::Optimal {
+                Phase::Explore
+            } else {
+                Phase::ToGoal
+            };
+        }
+    }
+
+    /// Chooses the next move and updates the believed position to where it
+    /// leads, or says that the search is over.
+    pub fn decide(&mut self) -> Decision {
+        // Each pass either moves, finishes or changes phase; a phase is
+        // entered at most once per decision, so this ends.
+        for _ in 0..8 {
+            let rel = match self.phase {
+                Phase::Done => return Decision::Finished(self.outcome()),
+                Phase::ToGoal if self.is_goal(self.pos) => {
+                    self.reached_goal();
+                    continue;
+                }
+                Phase::ToGoal => match self.strategy {
+                    Strategy::Dfs | Strategy::FloodCentripetal => self.depth_first_step(),
+                    Strategy::Bfs => self.breadth_first_step(),
+                    Strategy::FloodFrl | Strategy::Optimal => self.optimistic_step_to_goal(),
+                },
+                Phase::Explore => self.explore_step(),
+                Phase::SearchBack if self.pos == self.start => {
+                    self.phase = if self.proven() {
+                        Phase::Done
+                    } else {
+                        Phase::ToGoal
+                    };
+                    continue;
+                }
+                Phase::SearchBack => {
+                    let start = self.start_set();
+                    self.map
+                        .flood(&self.maze, &start, Unknown::Open, &CellSet::new());
+                    self.map
+                        .downhill(&self.maze, self.pos, self.heading, Unknown::Open, &FRL)
+                }
+                Phase::ToStart if self.pos == self.start => {
+                    self.phase = Phase::Done;
+                    continue;
+                }
+                Phase::ToStart => {
+                    let start = self.start_set();
+                    self.map
+                        .flood(&self.maze, &start, Unknown::Wall, &CellSet::new());
+                    match self
+                        .map
+                        .downhill(&self.maze, self.pos, self.heading, Unknown::Wall, &FRL)
+                    {
+                        Some(rel) => Some(rel),
+                        None => return Decision::Finished(Outcome::Stuck),
+                    }
+                }
+            };
+            match rel {
+                Some(rel) => return self.go(rel),
+                // The step found no way on: the phase changed; decide again.
+                None => continue,
+            }
+        }
+        Decision::Finished(Outcome::Stuck)
+    }
+
+    /// Plans a fast run over the known maze from the current cell (the
+    /// maps of the search are reused). Returns the plan's length: cells for
+    /// [`RouteKind::FewestCells`], milliseconds for [`RouteKind::LeastTime`];
+    /// None when no known path leads to the goal.
+    pub fn plan_fast_run(&mut self, kind: RouteKind, limits: &MotionLimits) -> Option<u16> {
+        match kind {
+            RouteKind::FewestCells => {
+                path::plan_fewest(&mut self.map, &self.maze, &self.goals, self.pos)
+            }
+            RouteKind::LeastTime => TimePlan {
+                horizontal: &mut self.map,
+                vertical: &mut self.aux,
+            }
+            .plan(&self.maze, &self.goals, limits, self.pos),
+        }
+    }
+
+    /// The next move of the planned fast run from the believed position,
+    /// which it then updates; None at the goal. `kind` and `limits` must be
+    /// those of the last [`Brain::plan_fast_run`].
+    pub fn next_fast_move(&mut self, kind: RouteKind, limits: &MotionLimits) -> Option<Move> {
+        let mv = match kind {
+            RouteKind::FewestCells => {
+                path::next_fewest(&self.map, &self.maze, self.pos, self.heading)?
+            }
+            RouteKind::LeastTime => {
+                let plan = TimePlan {
+                    horizontal: &mut self.map,
+                    vertical: &mut self.aux,
+                };
+                plan.next(&self.maze, &self.goals, limits, self.pos, self.heading)?
+            }
+        };
+        self.heading = self.heading.turn(mv.turn);
+        for _ in 0..mv.cells {
+            self.pos = self.maze.neighbour(self.pos, self.heading)?;
+        }
+        Some(mv)
+    }
+
+    fn outcome(&self) -> Outcome {
+        if self.no_path {
+            Outcome::NoPath
+        } else {
+            Outcome::Solved
+        }
+    }
+
+    fn go(&mut self, rel: Rel) -> Decision {
+        let dir = self.heading.turn(rel);
+        match self.maze.neighbour(self.pos, dir) {
+            Some(next) if !matches!(self.maze.side(self.pos, dir), crate::maze::Side::Wall) => {
+                self.heading = dir;
+                self.pos = next;
+                self.moves += 1;
+                Decision::Go(Move {
+                    turn: rel,
+                    cells: 1,
+                })
+            }
+            _ => Decision::Finished(Outcome::Stuck),
+        }
+    }
+
+    fn start_set(&self) -> CellSet {
+        let mut s = CellSet::new();
+        s.insert(self.start);
+        s
+    }
+
+    fn reached_goal(&mut self) {
+        self.cells_to_goal.get_or_insert(self.moves);
+        let proven = self.strategy == Strategy::FloodFrl && self.proven();
+        self.phase = match self.strategy {
+            Strategy::Optimal => Phase::Explore,
+            Strategy::FloodFrl if !proven => Phase::SearchBack,
+            _ => Phase::ToStart,
+        };
+    }
+
+    fn give_up(&mut self) -> Option<Rel> {
+        self.no_path = true;
+        self.phase = Phase::ToStart;
+        None
+    }
+
+    /// Shortest start–goal length taking unknown sides as `unknown`.
+    fn path_length(&mut self, unknown: Unknown) -> u16 {
+        self.aux
+            .flood(&self.maze, &self.goals, unknown, &CellSet::new());
+        self.aux.get(self.start)
+    }
+
+    /// True when the optimistic and pessimistic shortest paths agree.
+    fn proven(&mut self) -> bool {
+        let pessimistic = self.path_length(Unknown::Wall);
+        pessimistic != UNREACHABLE && pessimistic == self.path_length(Unknown::Open)
+    }
+
+    fn optimistic_step_to_goal(&mut self) -> Option<Rel> {
+        self.map
+            .flood(&self.maze, &self.goals, Unknown::Open, &CellSet::new());
+        if self.map.get(self.pos) == UNREACHABLE {
+            return self.give_up();
+        }
+        self.map
+            .downhill(&self.maze, self.pos, self.heading, Unknown::Open, &FRL)
+    }
+
+    /// `optimal` after the goal: go to the nearest cell that could still lie
+    /// on a path shorter than the best known one.
+    fn explore_step(&mut self) -> Option<Rel> {
+        let best = self.path_length(Unknown::Wall);
+        if best == UNREACHABLE {
+            // The goal was reached, so a known path exists; a map that lost
+            // it contradicts itself.
+            self.phase = Phase::ToStart;
+            return None;
+        }
+        let none = CellSet::new();
+        self.aux
+            .flood(&self.maze, &self.goals, Unknown::Open, &none);
+        let start = self.start_set();
+        self.map.flood(&self.maze, &start, Unknown::Open, &none);
+        let mut candidates = CellSet::new();
+        for c in self.maze.cells() {
+            let (to_goal, from_start) = (self.aux.get(c), self.map.get(c));
+            if !self.maze.is_fully_known(c)
+                && to_goal != UNREACHABLE
+                && from_start != UNREACHABLE
+                && (to_goal as u32 + from_start as u32) < best as u32
+            {
+                candidates.insert(c);
+            }
+        }
+        if candidates.is_empty() {
+            self.phase = Phase::ToStart;
+            return None;
+        }
+        self.map
+            .flood(&self.maze, &candidates, Unknown::Open, &none);
+        let rel = self
+            .map
+            .downhill(&self.maze, self.pos, self.heading, Unknown::Open, &FRL);
+        if rel.is_none() {
+            self.phase = Phase::ToStart;
+        }
+        rel
+    }
+
+    /// The preference order at a fork for the depth-first strategies.
+    fn fork_order(&self) -> [Rel; 4] {
+        const FL: [Rel; 4] = [Rel::Front, Rel::Left, Rel::Right, Rel::Back];
+        const FR: [Rel; 4] = FRL;
+        const LH: [Rel; 4] = [Rel::Left, Rel::Front, Rel::Right, Rel::Back];
+        const RH: [Rel; 4] = [Rel::Right, Rel::Front, Rel::Left, Rel::Back];
+        if self.strategy != Strategy::FloodCentripetal {
+            return FRL;
+        }
+        let right = self.pos.x as usize >= self.maze.width() / 2;
+        let upper = self.pos.y as usize >= self.maze.height() / 2;
+        // The thesis' quadrant table (§3.6), columns N, E, S, W.
+        let row = match (right, upper) {
+            (true, false) => [FL, LH, RH, FR],
+            (true, true) => [LH, RH, FR, FL],
+            (false, false) => [FR, FL, LH, RH],
+            (false, true) => [RH, FR, FL, LH],
+        };
+        row[self.heading as usize]
+    }
+
+    /// An open neighbour not yet fully known and not marked dead, by the
+    /// fork preference.
+    fn unexplored_branch(&self, cell: Cell, heading: Dir, order: &[Rel]) -> Option<Rel> {
+        order.iter().copied().find(|&rel| {
+            let dir = heading.turn(rel);
+            self.maze.is_open(cell, dir)
+                && self
+                    .maze
+                    .neighbour(cell, dir)
+                    .is_some_and(|n| !self.maze.is_fully_known(n) && !self.dead.contains(n))
+        })
+    }
+
+    fn depth_first_step(&mut self) -> Option<Rel> {
+        let order = self.fork_order();
+        if let Some(rel) = self.unexplored_branch(self.pos, self.heading, &order) {
+            self.backtrack_to = None;
+            let dir = self.heading.turn(rel);
+            if let Some(next) = self.maze.neighbour(self.pos, dir) {
+                self.set_parent(next, dir.opposite());
+            }
+            return Some(rel);
+        }
+        if self.strategy == Strategy::Dfs {
+            // Back-track along the path, one cell at a time.
+            return match self.parent(self.pos) {
+                Some(dir) => Some(self.heading.rel_to(dir)),
+                None => self.give_up(),
+            };
+        }
+        // Centripetal: go back to the last branch cell that still has an
+        // unexplored way, over the shortest known path. The target is kept
+        // until reached, so that the walk there cannot flip between targets.
+        let mut target = CellSet::new();
+        if let Some(t) = self.backtrack_to {
+            if t != self.pos && self.unexplored_branch(t, Dir::North, &FRL).is_some() {
+                target.insert(t);
+                return self.step_to_known(&target);
+            }
+        }
+        self.backtrack_to = None;
+        let mut cell = self.pos;
+        for _ in 0..MAX_CELLS {
+            let Some(dir) = self.parent(cell) else { break };
+            let Some(up) = self.maze.neighbour(cell, dir) else {
+                break;
+            };
+            cell = up;
+            if self.unexplored_branch(cell, Dir::North, &FRL).is_some() {
+                target.insert(cell);
+                self.backtrack_to = Some(cell);
+                break;
+            }
+        }
+        if target.is_empty() {
+            target = self.frontier();
+        }
+        self.step_to_known(&target)
+    }
+
+    fn breadth_first_step(&mut self) -> Option<Rel> {
+        let start = self.start_set();
+        self.aux
+            .flood(&self.maze, &start, Unknown::Wall, &CellSet::new());
+        let frontier = self.frontier();
+        let level = frontier.iter().map(|c| self.aux.get(c)).min();
+        let mut targets = CellSet::new();
+        for c in frontier.iter().filter(|&c| Some(self.aux.get(c)) == level) {
+            targets.insert(c);
+        }
+        self.step_to_known(&targets)
+    }
+
+    /// Known cells with an unexplored open neighbour, and the unexplored
+    /// cells reachable over known open sides (the search frontier).
+    fn frontier(&mut self) -> CellSet {
+        let start = self.start_set();
+        self.aux
+            .flood(&self.maze, &start, Unknown::Wall, &CellSet::new());
+        let mut set = CellSet::new();
+        for c in self.maze.cells() {
+            if self.aux.get(c) != UNREACHABLE
+                && !self.maze.is_fully_known(c)
+                && !self.dead.contains(c)
+            {
+                set.insert(c);
+            }
+        }
+        set
+    }
+
+    /// One step towards the nearest of `targets` over known open sides (the
+    /// last step may enter an unexplored target). Gives up when none is left.
+    fn step_to_known(&mut self, targets: &CellSet) -> Option<Rel> {
+        if targets.is_empty() {
+            return self.give_up();
+        }
+        self.map
+            .flood(&self.maze, targets, Unknown::Wall, &CellSet::new());
+        match self
+            .map
+            .downhill(&self.maze, self.pos, self.heading, Unknown::Wall, &FRL)
+        {
+            Some(rel) => {
+                let dir = self.heading.turn(rel);
+                if let Some(next) = self.maze.neighbour(self.pos, dir) {
+                    if !self.maze.is_fully_known(next) {
+                        self.set_parent(next, dir.opposite());
+                    }
+                }
+                Some(rel)
+            }
+            None => self.give_up(),
+        }
+    }
+
+    fn parent(&self, cell: Cell) -> Option<Dir> {
+        self.has_parent.contains(cell).then(|| {
+            let i = cell.index();
+            Dir::from_index(self.parents[i / 4] >> (2 * (i % 4)) & 3)
+        })
+    }
+
+    fn set_parent(&mut self, cell: Cell, dir: Dir) {
+        if cell == self.start || self.has_parent.contains(cell) {
+            return;
+        }
+        let i = cell.index();
+        let shift = 2 * (i % 4);
+        self.parents[i / 4] = (self.parents[i / 4] & !(3 << shift)) | ((dir as u8) << shift);
+        self.has_parent.insert(cell);
+    }
+
+    fn protected(&self, cell: Cell) -> bool {
+        cell == self.start || self.is_goal(cell)
+    }
+
+    /// §3.5.3: at a dead end, mark it and the single-path corridor leading
+    /// to it.
+    fn mark_dead_end(&mut self) {
+        let mut cell = self.pos;
+        if self.protected(cell)
+            || !self.maze.is_fully_known(cell)
+            || self.maze.open_sides(cell) != 1
+        {
+            return;
+        }
+        let mut from: Option<Dir> = None;
+        for _ in 0..MAX_CELLS {
+            self.dead.insert(cell);
+            let Some(dir) = Dir::ALL
+                .into_iter()
+                .find(|&d| Some(d) != from && self.maze.is_open(cell, d))
+            else {
+                return;
+            };
+            let Some(next) = self.maze.neighbour(cell, dir) else {
+                return;
+            };
+            if self.protected(next)
+                || self.dead.contains(next)
+                || !self.maze.is_fully_known(next)
+                || self.maze.open_sides(next) != 2
+            {
+                return;
+            }
+            from = Some(dir.opposite());
+            cell = next;
+        }
+    }
+
+    /// §3.5.4: when the current cell closes a loop with a cell visited
+    /// before, and no cell of the loop has a way still unexplored and none is
+    /// a goal cell, the loop's cells are marked dead.
+    fn mark_closed_loop(&mut self) {
+        let pos = self.pos;
+        let Some(parent_dir) = self.parent(pos) else {
+            return;
+        };
+        for dir in Dir::ALL {
+            if dir == parent_dir || !self.maze.is_open(pos, dir) {
+                continue;
+            }
+            let Some(other) = self.maze.neighbour(pos, dir) else {
+                continue;
+            };
+            if !(self.has_parent.contains(other) || other == self.start) {
+                continue;
+            }
+            // Both chains up to their common ancestor form the loop.
+            let mut on_a = CellSet::new();
+            let mut cell = pos;
+            on_a.insert(cell);
+            while let Some(up) = self.parent(cell).and_then(|d| self.maze.neighbour(cell, d)) {
+                if on_a.contains(up) {
+                    break;
+                }
+                on_a.insert(up);
+                cell = up;
+            }
+            let mut loop_cells = CellSet::new();
+            let mut cell = other;
+            loop {
+                loop_cells.insert(cell);
+                if on_a.contains(cell) {
+                    break;
+                }
+                match self.parent(cell).and_then(|d| self.maze.neighbour(cell, d)) {
+                    Some(up) if !loop_cells.contains(up) => cell = up,
+                    _ => return,
+                }
+            }
+            let ancestor = cell;
+            let mut cell = pos;
+            while cell != ancestor {
+                loop_cells.insert(cell);
+                match self.parent(cell).and_then(|d| self.maze.neighbour(cell, d)) {
+                    Some(up) => cell = up,
+                    None => return,
+                }
+            }
+            loop_cells.remove(ancestor);
+            let useful = loop_cells.iter().any(|c| {
+                self.is_goal(c)
+                    || !self.maze.is_fully_known(c)
+                    || self.unexplored_branch(c, Dir::North, &FRL).is_some()
+            });
+            if !useful && !loop_cells.iter().any(|c| self.protected(c)) {
+                for c in loop_cells.iter() {
+                    self.dead.insert(c);
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,355 @@
+//! The grid twin: the unchanged firmware brain on a discrete maze with
+//! perfect sensing of the walls of the cell the mouse is in (as the mms
+//! simulator does), then a fast run on the plan the brain makes.
+
+use firmware_core::{
+    Brain, Cell, CellSet, Decision, Dir, MotionLimits, Move, Outcome, Rel, RouteKind, SearchConfig,
+    Side, StepMap, Strategy, UNREACHABLE, Unknown, Walls,
+};
+
+use crate::mazefile::MazeFile;
+
+/// Why a grid run could not be made.
+#[derive(Debug, thiserror::Error)]
+pub enum GridError {
+    /// The maze file has walls nobody knows; the twin needs the real maze.
+    #[error("{maze}: {count} cells have unknown walls; the twin needs a fully known maze")]
+    Unknown {
+        /// The maze.
+        maze: String,
+        /// Cells with an unknown side.
+        count: usize,
+    },
+    /// The brain refused the maze (size, start or goal).
+    #[error("{maze}: the firmware cannot use this maze: {reason:?}")]
+    Config {
+        /// The maze.
+        maze: String,
+        /// What the firmware said.
+        reason: firmware_core::search::ConfigError,
+    },
+    /// The brain drove into a wall it should have seen.
+    #[error("{maze}: the mouse drove into the {dir:?} wall of ({}, {})", cell.x, cell.y)]
+    Crash {
+        /// The maze.
+        maze: String,
+        /// Where.
+        cell: Cell,
+        /// Which side.
+        dir: Dir,
+    },
+    /// The brain kept moving past any sensible search length.
+    #[error("{maze}: the search did not end within {moves} moves")]
+    NoEnd {
+        /// The maze.
+        maze: String,
+        /// The move limit reached.
+        moves: u32,
+    },
+}
+
+/// Length, turns and effective distance of one path.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct PathStats {
+    /// Cells driven.
+    pub cells: u32,
+    /// 90° turns (a 180° turn counts 2).
+    pub turns: u32,
+    /// mms effective distance: cells past the second of one straight count ½.
+    pub effective: f64,
+    /// Time under the motion limits' cost model, s.
+    pub time_s: f64,
+    /// The cells in order, the start first.
+    #[serde(skip)]
+    pub path: Vec<Cell>,
+}
+
+/// Everything one grid run measured.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct GridReport {
+    /// The maze.
+    pub maze: String,
+    /// The strategy's name.
+    pub algorithm: &'static str,
+    /// How the search ended.
+    #[serde(serialize_with = "outcome_name")]
+    pub outcome: Outcome,
+    /// Cells walked from the start to the goal (thesis table 3.5).
+    pub cells_to_goal: Option<u32>,
+    /// Cells walked in the whole search, until back at the start.
+    pub search_cells: u32,
+    /// 90° turns in the whole search (table 3.7 counts turns of the search).
+    pub search_turns: u32,
+    /// The fewest-cell fast-run path on the brain's final map (table 3.6).
+    pub fewest: Option<PathStats>,
+    /// The least-time fast-run path, the one the fast run drives.
+    pub timed: Option<PathStats>,
+    /// The true shortest path in cells (breadth-first on the real maze).
+    pub true_shortest: Option<u32>,
+    /// Whether the fewest-cell path found is a true shortest path.
+    pub is_shortest: bool,
+    /// mms score: best run turns + best run effective distance +
+    /// 0.1 × (total turns + total effective distance); 2000 without a goal.
+    pub score: f64,
+    /// The cells of the search, in order.
+    #[serde(skip)]
+    pub trajectory: Vec<Cell>,
+}
+
+fn outcome_name<S: serde::Serializer>(o: &Outcome, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_str(outcome_str(*o))
+}
+
+/// The outcome as the reports print it.
+pub fn outcome_str(o: Outcome) -> &'static str {
+    match o {
+        Outcome::Solved => "solved",
+        Outcome::NoPath => "no path",
+        Outcome::Stuck => "stuck",
+    }
+}
+
+/// Effective distance of a straight of `cells` cells (mms rule).
+pub fn effective(cells: u32) -> f64 {
+    if cells <= 2 {
+        cells as f64
+    } else {
+        2.0 + (cells - 2) as f64 / 2.0
+    }
+}
+
+/// The walls the sensors see from `cell` facing `heading` in the real maze.
+pub fn sense(file: &MazeFile, cell: Cell, heading: Dir) -> Walls {
+    let wall = |rel: Rel| file.maze.side(cell, heading.turn(rel)) != Side::Open;
+    Walls {
+        left: wall(Rel::Left),
+        front: wall(Rel::Front),
+        right: wall(Rel::Right),
+    }
+}
+
+/// The firmware's search configuration for a maze file.
+pub fn search_config(file: &MazeFile, strategy: Strategy) -> SearchConfig {
+    SearchConfig {
+        width: file.maze.width(),
+        height: file.maze.height(),
+        start: file.start,
+        heading: file.start_heading(),
+        goals: file.goals,
+        strategy,
+    }
+}
+
+/// The true shortest start–goal path in cells, if the goal is reachable.
+pub fn true_shortest(file: &MazeFile) -> Option<u32> {
+    let mut map = StepMap::new();
+    map.flood(&file.maze, &file.goals, Unknown::Wall, &CellSet::new());
+    Some(map.get(file.start))
+        .filter(|&s| s != UNREACHABLE)
+        .map(u32::from)
+}
+
+/// Runs the search and the fast run of `strategy` on a maze.
+pub fn run(
+    file: &MazeFile,
+    strategy: Strategy,
+    limits: &MotionLimits,
+) -> Result<GridReport, GridError> {
+    let name = file.name.clone();
+    let unknown = file
+        .maze
+        .cells()
+        .filter(|&c| !file.maze.is_fully_known(c))
+        .count();
+    if unknown > 0 {
+        return Err(GridError::Unknown {
+            maze: name,
+            count: unknown,
+        });
+    }
+    let mut brain =
+        Brain::new(&search_config(file, strategy)).map_err(|reason| GridError::Config {
+            maze: name.clone(),
+            reason,
+        })?;
+    let (mut pos, mut heading) = (file.start, file.start_heading());
+    let mut trajectory = vec![pos];
+    let (mut turns, mut cells) = (0u32, 0u32);
+    let mut to_goal_run: Option<(u32, f64)> = None;
+    let limit = 64 * (file.maze.width() * file.maze.height()) as u32;
+    let outcome = loop {
+        if cells > limit {
+            return Err(GridError::NoEnd {
+                maze: name,
+                moves: limit,
+            });
+        }
+        brain.sense(sense(file, pos, heading));
+        match brain.decide() {
+            Decision::Finished(outcome) => break outcome,
+            Decision::Go(mv) => {
+                (pos, heading) = drive(file, pos, heading, mv)?;
+                turns += mv.turn.quarter_turns();
+                cells += mv.cells as u32;
+                trajectory.push(pos);
+                if to_goal_run.is_none() && file.goals.contains(pos) {
+                    to_goal_run = Some((turns, cells as f64));
+                }
+            }
+        }
+    };
+    let total_search = (turns, cells as f64);
+    let mut fewest = None;
+    let mut timed = None;
+    let mut fast_run: Option<(u32, f64)> = None;
+    if outcome == Outcome::Solved {
+        let mut probe = brain.clone();
+        fewest = follow(
+            &mut probe,
+            file,
+            RouteKind::FewestCells,
+            limits,
+            pos,
+            heading,
+        )?;
+        timed = follow(&mut brain, file, RouteKind::LeastTime, limits, pos, heading)?;
+        fast_run = timed.as_ref().map(|t| (t.turns, t.effective));
+    }
+    let true_shortest = true_shortest(file);
+    let is_shortest = matches!((&fewest, true_shortest), (Some(f), Some(t)) if f.cells == t);
+    let score = match (to_goal_run, fast_run) {
+        (None, _) => 2000.0,
+        (Some(search), fast) => {
+            let runs = [Some(search), fast];
+            let best = runs
+                .iter()
+                .flatten()
+                .map(|(t, e)| *t as f64 + e)
+                .fold(f64::INFINITY, f64::min);
+            let (ft, fe) = fast.unwrap_or((0, 0.0));
+            best + 0.1 * ((total_search.0 + ft) as f64 + total_search.1 + fe)
+        }
+    };
+    Ok(GridReport {
+        maze: name,
+        algorithm: strategy.name(),
+        outcome,
+        cells_to_goal: brain.cells_to_goal(),
+        search_cells: cells,
+        search_turns: turns,
+        fewest,
+        timed,
+        true_shortest,
+        is_shortest,
+        score,
+        trajectory,
+    })
+}
+
+fn drive(file: &MazeFile, mut pos: Cell, heading: Dir, mv: Move) -> Result<(Cell, Dir), GridError> {
+    let dir = heading.turn(mv.turn);
+    for _ in 0..mv.cells {
+        match file.maze.neighbour(pos, dir) {
+            Some(next) if file.maze.is_open(pos, dir) => pos = next,
+            _ => {
+                return Err(GridError::Crash {
+                    maze: file.name.clone(),
+                    cell: pos,
+                    dir,
+                });
+            }
+        }
+    }
+    Ok((pos, dir))
+}
+
+/// Plans and drives a fast run from `pos`; None when no known path exists.
+fn follow(
+    brain: &mut Brain,
+    file: &MazeFile,
+    kind: RouteKind,
+    limits: &MotionLimits,
+    mut pos: Cell,
+    mut heading: Dir,
+) -> Result<Option<PathStats>, GridError> {
+    if brain.plan_fast_run(kind, limits).is_none() {
+        return Ok(None);
+    }
+    let mut stats = PathStats {
+        cells: 0,
+        turns: 0,
+        effective: 0.0,
+        time_s: 0.0,
+        path: vec![pos],
+    };
+    let mut us = 0u64;
+    let limit = (file.maze.width() * file.maze.height()) as u32;
+    while let Some(mv) = brain.next_fast_move(kind, limits) {
+        let dir = heading.turn(mv.turn);
+        (pos, heading) = drive(file, pos, heading, mv)?;
+        let mut c = stats.path[stats.path.len() - 1];
+        for _ in 0..mv.cells {
+            c = file.maze.neighbour(c, dir).expect("driven above");
+            stats.path.push(c);
+        }
+        stats.cells += mv.cells as u32;
+        stats.turns += mv.turn.quarter_turns();
+        stats.effective += effective(mv.cells as u32);
+        us +=
+            limits.straight_us(mv.cells as u32) + mv.turn.quarter_turns() as u64 * limits.turn_us();
+        if stats.cells > limit {
+            return Err(GridError::NoEnd {
+                maze: file.name.clone(),
+                moves: limit,
+            });
+        }
+    }
+    debug_assert!(file.goals.contains(pos));
+    stats.time_s = us as f64 / 1e6;
+    Ok(Some(stats))
+}
+
+/// The maze as text with the cells of `path` marked `*` (start `S`, goal `G`).
+pub fn render(file: &MazeFile, path: &[Cell]) -> String {
+    let m = &file.maze;
+    let on_path: CellSet = {
+        let mut s = CellSet::new();
+        path.iter().for_each(|&c| s.insert(c));
+        s
+    };
+    let mut out = String::new();
+    for row in (0..=m.height()).rev() {
+        for x in 0..m.width() {
+            out.push('o');
+            let wall = row == m.height()
+                || m.side(Cell::new(x as u8, row as u8), Dir::South) != Side::Open;
+            out.push_str(if wall { "---" } else { "   " });
+        }
+        out.push_str("o\n");
+        if row == 0 {
+            break;
+        }
+        let y = (row - 1) as u8;
+        for x in 0..=m.width() {
+            let wall = x == m.width() || m.side(Cell::new(x as u8, y), Dir::West) != Side::Open;
+            out.push(if wall { '|' } else { ' ' });
+            if x < m.width() {
+                let c = Cell::new(x as u8, y);
+                let mark = if c == file.start {
+                    'S'
+                } else if file.goals.contains(c) {
+                    'G'
+                } else if on_path.contains(c) {
+                    '*'
+                } else {
+                    ' '
+                };
+                out.push(' ');
+                out.push(mark);
+                out.push(' ');
+            }
+        }
+        out.push('\n');
+    }
+    out
+}

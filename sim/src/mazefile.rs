@@ -1,0 +1,545 @@
+//! Maze files: micromouseonline/mazefiles text (`o` posts), kerikun11
+//! `.maze` (`+` posts, `.` for an unknown wall), mms `.map` and `.num`.
+//!
+//! Every reader reports malformed input as a [`ParseError`] naming the
+//! file, line, column and what was expected; none panics.
+
+use std::fmt;
+use std::path::Path;
+
+use firmware_core::{Cell, CellSet, Dir, MAX_SIDE, Maze, Side};
+
+/// A maze read from a file: the walls, the start and the goal.
+#[derive(Clone, Debug)]
+pub struct MazeFile {
+    /// Where the maze came from (a path, or a name for generated mazes).
+    pub name: String,
+    /// The walls (unknown only where a kerikun file says `.`).
+    pub maze: Maze,
+    /// The start cell (`S`, else (0, 0)).
+    pub start: Cell,
+    /// The goal cells (`G`, else the centre cells).
+    pub goals: CellSet,
+    /// False when the file leaves a gap in the outer wall (the model closes it).
+    pub enclosed: bool,
+}
+
+impl MazeFile {
+    /// The heading out of the start cell: its one open side, else north.
+    pub fn start_heading(&self) -> Dir {
+        let open: Vec<Dir> = Dir::ALL
+            .into_iter()
+            .filter(|&d| self.maze.is_open(self.start, d))
+            .collect();
+        match open.as_slice() {
+            [only] => *only,
+            _ => Dir::North,
+        }
+    }
+}
+
+/// The file formats the twin reads.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Format {
+    /// micromouseonline/mazefiles text: `o` posts, `---` and `|` walls.
+    Mazefiles,
+    /// kerikun11 `.maze`: `+` posts, `.` for an unknown wall.
+    Kerikun,
+    /// mms `.map`: any character but a space is a wall.
+    Map,
+    /// mms `.num`: one line `X Y N E S W` per cell, 1 = wall.
+    Num,
+}
+
+impl Format {
+    /// The format a file name implies: `.txt`, `.maze`, `.map`, `.num`.
+    pub fn from_path(path: &Path) -> Option<Format> {
+        match path.extension()?.to_str()? {
+            "txt" => Some(Format::Mazefiles),
+            "maze" => Some(Format::Kerikun),
+            "map" => Some(Format::Map),
+            "num" => Some(Format::Num),
+            _ => None,
+        }
+    }
+}
+
+/// Malformed maze input: where, and what was expected there.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub struct ParseError {
+    /// The file (or name) read.
+    pub file: String,
+    /// Line, from 1 (0 when the problem is the file as a whole).
+    pub line: usize,
+    /// Column, from 1 (0 when the problem is the line as a whole).
+    pub column: usize,
+    /// What the reader expected to find.
+    pub expected: String,
+}
+
+impl fmt::Display for ParseError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{}:{}:{}: expected {}",
+            self.file, self.line, self.column, self.expected
+        )
+    }
+}
+
+/// Why a maze file could not be read.
+#[derive(Debug, thiserror::Error)]
+pub enum ReadError {
+    /// The file could not be opened or read.
+    #[error("{file}: {source}")]
+    Io {
+        /// The path.
+        file: String,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// The file was read but is not a maze of its format.
+    #[error(transparent)]
+    Parse(#[from] ParseError),
+}
+
+/// Reads a maze file, its format taken from the extension (else sniffed).
+pub fn read(path: &Path) -> Result<MazeFile, ReadError> {
+    let file = path.display().to_string();
+    let bytes = std::fs::read(path).map_err(|source| ReadError::Io {
+        file: file.clone(),
+        source,
+    })?;
+    let text = String::from_utf8_lossy(&bytes);
+    let format = Format::from_path(path).unwrap_or_else(|| sniff(&text));
+    Ok(parse(&text, &file, format)?)
+}
+
+/// Guesses the format from the first character of the text.
+pub fn sniff(text: &str) -> Format {
+    match text.trim_start().chars().next() {
+        Some('+') => Format::Kerikun,
+        Some(c) if c.is_ascii_digit() => Format::Num,
+        _ => Format::Mazefiles,
+    }
+}
+
+/// Parses maze text of the given format; `file` names it in errors.
+pub fn parse(text: &str, file: &str, format: Format) -> Result<MazeFile, ParseError> {
+    match format {
+        Format::Num => parse_num(text, file),
+        _ => parse_grid(text, file, format),
+    }
+}
+
+fn err(file: &str, line: usize, column: usize, expected: impl Into<String>) -> ParseError {
+    ParseError {
+        file: file.to_string(),
+        line,
+        column,
+        expected: expected.into(),
+    }
+}
+
+/// The centre cells of a maze: 2 × 2 for even sides, fewer for odd.
+pub fn centre(width: usize, height: usize) -> CellSet {
+    let mut set = CellSet::new();
+    let xs = if width % 2 == 0 {
+        width / 2 - 1..=width / 2
+    } else {
+        width / 2..=width / 2
+    };
+    let ys = if height % 2 == 0 {
+        height / 2 - 1..=height / 2
+    } else {
+        height / 2..=height / 2
+    };
+    for x in xs {
+        for y in ys.clone() {
+            set.insert(Cell::new(x as u8, y as u8));
+        }
+    }
+    set
+}
+
+fn parse_grid(text: &str, file: &str, format: Format) -> Result<MazeFile, ParseError> {
+    let lines: Vec<&str> = text.lines().collect();
+    let last = lines
+        .iter()
+        .rposition(|l| !l.trim().is_empty())
+        .map_or(0, |i| i + 1);
+    let lines = &lines[..last];
+    let first = lines
+        .iter()
+        .position(|l| !l.trim().is_empty())
+        .unwrap_or(lines.len());
+    if first == lines.len() {
+        return Err(err(file, 1, 1, "a maze drawing (the file is empty)"));
+    }
+    let lines = &lines[first..];
+    let line_no = |i: usize| first + i + 1;
+    for (i, line) in lines.iter().enumerate() {
+        if let Some((col, _)) = line.char_indices().find(|(_, c)| !c.is_ascii()) {
+            let column = line[..col].chars().count() + 1;
+            return Err(err(file, line_no(i), column, "an ASCII maze character"));
+        }
+    }
+    let top = lines[0].trim_end();
+    if top.len() < 5 || (top.len() - 1) % 4 != 0 {
+        return Err(err(
+            file,
+            line_no(0),
+            top.len() + 1,
+            "a top row of posts and walls 4 × width + 1 characters long",
+        ));
+    }
+    let width = (top.len() - 1) / 4;
+    if lines.len() < 3 || lines.len() % 2 == 0 {
+        return Err(err(
+            file,
+            line_no(lines.len()),
+            1,
+            format!(
+                "a post row after {} lines (2 × height + 1 lines in all)",
+                lines.len()
+            ),
+        ));
+    }
+    let height = (lines.len() - 1) / 2;
+    if width > MAX_SIDE || height > MAX_SIDE {
+        return Err(err(
+            file,
+            line_no(0),
+            1,
+            format!("a maze of at most {MAX_SIDE} × {MAX_SIDE} cells, found {width} × {height}"),
+        ));
+    }
+    let post = match format {
+        Format::Mazefiles => "a post 'o'",
+        _ => "a post '+'",
+    };
+    let mut maze = Maze::new(width, height).expect("size checked above");
+    let mut start = None;
+    let mut goals = CellSet::new();
+    let mut enclosed = true;
+    let vertical = |c: char, line: usize, col: usize| -> Result<Side, ParseError> {
+        match (format, c) {
+            (_, ' ') => Ok(Side::Open),
+            (Format::Kerikun, '.') => Ok(Side::Unknown),
+            (Format::Map, _) | (_, '|') => Ok(Side::Wall),
+            (Format::Kerikun, _) => Err(err(
+                file,
+                line,
+                col,
+                "a vertical wall '|', an opening ' ' or an unknown wall '.'",
+            )),
+            _ => Err(err(
+                file,
+                line,
+                col,
+                "a vertical wall '|' or an opening ' '",
+            )),
+        }
+    };
+    for (i, raw) in lines.iter().enumerate() {
+        let line = raw.trim_end();
+        let expect_len = 4 * width + 1;
+        if line.len() > expect_len {
+            return Err(err(
+                file,
+                line_no(i),
+                expect_len + 1,
+                "the end of the line (the maze is narrower)",
+            ));
+        }
+        let chars: Vec<char> = line
+            .chars()
+            .chain(std::iter::repeat(' '))
+            .take(expect_len)
+            .collect();
+        // Row i from the top: even rows are posts, odd rows cells.
+        if i % 2 == 0 {
+            // The wall row above cell row y (y = height − i/2, north sides).
+            let y_above = height - i / 2; // cells with this row as south side
+            for x in 0..=width {
+                let c = chars[4 * x];
+                let ok = match format {
+                    Format::Map => c != ' ',
+                    Format::Mazefiles => c == 'o',
+                    _ => c == '+' || c == 'o',
+                };
+                if !ok {
+                    return Err(err(file, line_no(i), 4 * x + 1, post));
+                }
+            }
+            for x in 0..width {
+                let seg = &chars[4 * x + 1..4 * x + 4];
+                let side = match (format, seg) {
+                    (Format::Map, s) => {
+                        if s.iter().all(|&c| c == ' ') {
+                            Side::Open
+                        } else {
+                            Side::Wall
+                        }
+                    }
+                    (_, ['-', '-', '-']) => Side::Wall,
+                    (_, [' ', ' ', ' ']) => Side::Open,
+                    (Format::Kerikun, [' ', '.', ' ']) => Side::Unknown,
+                    _ => {
+                        let bad = seg.iter().position(|&c| c != ' ' && c != '-').unwrap_or(0);
+                        let expected = match format {
+                            Format::Kerikun => {
+                                "a horizontal wall '---', an opening '   ' or an unknown wall ' . '"
+                            }
+                            _ => "a horizontal wall '---' or an opening '   '",
+                        };
+                        return Err(err(file, line_no(i), 4 * x + 2 + bad, expected));
+                    }
+                };
+                let boundary = y_above == 0 || y_above == height;
+                if boundary {
+                    if side != Side::Wall {
+                        enclosed = false;
+                    }
+                } else {
+                    apply(
+                        &mut maze,
+                        Cell::new(x as u8, y_above as u8),
+                        Dir::South,
+                        side,
+                    );
+                }
+            }
+        } else {
+            let y = height - 1 - i / 2;
+            for x in 0..=width {
+                let side = vertical(chars[4 * x], line_no(i), 4 * x + 1)?;
+                if x == 0 || x == width {
+                    if side != Side::Wall {
+                        enclosed = false;
+                    }
+                } else {
+                    apply(&mut maze, Cell::new(x as u8, y as u8), Dir::West, side);
+                }
+            }
+            for x in 0..width {
+                let cell = Cell::new(x as u8, y as u8);
+                match chars[4 * x + 2] {
+                    'S' => {
+                        if start.replace(cell).is_some() {
+                            return Err(err(
+                                file,
+                                line_no(i),
+                                4 * x + 3,
+                                "one start cell 'S' (found a second)",
+                            ));
+                        }
+                    }
+                    'G' => goals.insert(cell),
+                    _ => {}
+                }
+            }
+        }
+    }
+    if goals.is_empty() {
+        goals = centre(width, height);
+    }
+    Ok(MazeFile {
+        name: file.to_string(),
+        maze,
+        start: start.unwrap_or(Cell::new(0, 0)),
+        goals,
+        enclosed,
+    })
+}
+
+fn apply(maze: &mut Maze, cell: Cell, dir: Dir, side: Side) {
+    match side {
+        Side::Unknown => maze.forget_wall(cell, dir),
+        Side::Wall => {
+            maze.set_wall(cell, dir, true);
+        }
+        Side::Open => {
+            maze.set_wall(cell, dir, false);
+        }
+    }
+}
+
+fn parse_num(text: &str, file: &str) -> Result<MazeFile, ParseError> {
+    let mut rows = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        if line.trim().is_empty() {
+            continue;
+        }
+        let mut fields = [0usize; 6];
+        let mut count = 0;
+        let mut col = 1;
+        for word in line.split_whitespace() {
+            let at = line[col - 1..].find(word).map_or(col, |p| col + p);
+            if count == 6 {
+                return Err(err(file, i + 1, at, "6 numbers `X Y N E S W` (found more)"));
+            }
+            fields[count] = word
+                .parse()
+                .map_err(|_| err(file, i + 1, at, format!("a whole number, found '{word}'")))?;
+            if count >= 2 && fields[count] > 1 {
+                return Err(err(file, i + 1, at, "a wall flag 0 or 1"));
+            }
+            count += 1;
+            col = at + word.len();
+        }
+        if count < 6 {
+            return Err(err(
+                file,
+                i + 1,
+                line.len() + 1,
+                format!("6 numbers `X Y N E S W`, found {count}"),
+            ));
+        }
+        if fields[0] >= MAX_SIDE || fields[1] >= MAX_SIDE {
+            return Err(err(file, i + 1, 1, format!("coordinates below {MAX_SIDE}")));
+        }
+        rows.push((i + 1, fields));
+    }
+    if rows.is_empty() {
+        return Err(err(file, 1, 1, "lines `X Y N E S W` (the file is empty)"));
+    }
+    let width = rows.iter().map(|r| r.1[0]).max().unwrap_or(0) + 1;
+    let height = rows.iter().map(|r| r.1[1]).max().unwrap_or(0) + 1;
+    let mut maze = Maze::new(width, height).expect("size checked above");
+    let mut seen = vec![None; width * height];
+    let mut enclosed = true;
+    for &(line, f) in &rows {
+        let cell = Cell::new(f[0] as u8, f[1] as u8);
+        if let Some(prev) = seen[f[1] * width + f[0]].replace(line) {
+            return Err(err(
+                file,
+                line,
+                1,
+                format!(
+                    "each cell once; ({}, {}) is also on line {prev}",
+                    f[0], f[1]
+                ),
+            ));
+        }
+        for (k, dir) in Dir::ALL.into_iter().enumerate() {
+            let wall = f[2 + k] == 1;
+            match maze.neighbour(cell, dir) {
+                None => enclosed &= wall,
+                Some(_) => {
+                    if maze.side(cell, dir) != Side::Unknown
+                        && (maze.side(cell, dir) == Side::Wall) != wall
+                    {
+                        return Err(err(
+                            file,
+                            line,
+                            0,
+                            format!(
+                                "the {dir:?} side of ({}, {}) to agree with its neighbour's line",
+                                f[0], f[1]
+                            ),
+                        ));
+                    }
+                    maze.set_wall(cell, dir, wall);
+                }
+            }
+        }
+    }
+    if let Some(i) = seen.iter().position(Option::is_none) {
+        return Err(err(
+            file,
+            0,
+            0,
+            format!(
+                "a line for every cell of the {width} × {height} maze; ({}, {}) has none",
+                i % width,
+                i / width
+            ),
+        ));
+    }
+    Ok(MazeFile {
+        name: file.to_string(),
+        maze,
+        start: Cell::new(0, 0),
+        goals: centre(width, height),
+        enclosed,
+    })
+}
+
+/// Writes a maze as micromouseonline/mazefiles text (the maze must be fully
+/// known: that format has no unknown walls).
+pub fn to_mazefiles(file: &MazeFile) -> Result<String, String> {
+    draw(file, 'o', |side| match side {
+        Side::Unknown => None,
+        _ => Some(()),
+    })
+}
+
+/// Writes a maze as kerikun11 `.maze` text (`.` for unknown walls).
+pub fn to_kerikun(file: &MazeFile) -> Result<String, String> {
+    draw(file, '+', |_| Some(()))
+}
+
+fn draw(file: &MazeFile, post: char, allow: impl Fn(Side) -> Option<()>) -> Result<String, String> {
+    let m = &file.maze;
+    let (w, h) = (m.width(), m.height());
+    let mut out = String::new();
+    let side = |c: Cell, d: Dir| -> Result<Side, String> {
+        let s = m.side(c, d);
+        allow(s).map(|_| s).ok_or_else(|| {
+            format!(
+                "({}, {}) {d:?} is unknown; this format has no unknown walls",
+                c.x, c.y
+            )
+        })
+    };
+    for row in (0..=h).rev() {
+        // Post row on the north side of cell row `row` − 1.
+        for x in 0..w {
+            out.push(post);
+            let s = if row == h {
+                Side::Wall
+            } else {
+                side(Cell::new(x as u8, row as u8), Dir::South)?
+            };
+            out.push_str(match s {
+                Side::Wall => "---",
+                Side::Open => "   ",
+                Side::Unknown => " . ",
+            });
+        }
+        out.push(post);
+        out.push('\n');
+        if row == 0 {
+            break;
+        }
+        let y = row - 1;
+        for x in 0..=w {
+            let s = if x == w {
+                Side::Wall
+            } else {
+                side(Cell::new(x as u8, y as u8), Dir::West)?
+            };
+            out.push(match s {
+                Side::Wall => '|',
+                Side::Open => ' ',
+                Side::Unknown => '.',
+            });
+            if x < w {
+                let c = Cell::new(x as u8, y as u8);
+                let mark = if c == file.start {
+                    'S'
+                } else if file.goals.contains(c) {
+                    'G'
+                } else {
+                    ' '
+                };
+                out.push(' ');
+                out.push(mark);
+                out.push(' ');
+            }
+        }
+        out.push('\n');
+    }
+    Ok(out)
+}
