@@ -25,10 +25,13 @@ pub use search::{Brain, Decision, Move, Outcome, Phase, RouteKind, SearchConfig,
 
 #[cfg(test)]
 mod tests {
+    extern crate std;
+
     #[test]
     fn the_whole_brain_fits_the_lm3s615_budget() {
         // 8 KiB SRAM less 2 KiB of stack.
         let size = core::mem::size_of::<crate::Brain>();
+        std::println!("brain: {size} bytes");
         assert!(size <= 6 * 1024, "brain takes {size} bytes");
     }
 }

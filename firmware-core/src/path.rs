@@ -32,12 +32,14 @@ impl MotionLimits {
             self.top_speed_mm_s.max(self.turn_speed_mm_s).max(1) as u64,
         );
         // d = (v² − v0²) / 2a for each of the two ramps.
-        let ramp = (vmax * vmax - v0 * v0) / (2 * a);
-        if 2 * ramp <= d {
-            2 * (vmax - v0) * 1_000_000 / a + (d - 2 * ramp) * 1_000_000 / vmax
+        // Both ramps together cover 2·(v² − v0²)/2a; kept as 2a × distance.
+        let ramps = 2 * (vmax * vmax - v0 * v0);
+        if ramps <= 2 * a * d {
+            2 * (vmax - v0) * 1_000_000 / a + (2 * a * d - ramps) * 1_000_000 / (2 * a * vmax)
         } else {
-            let peak = (v0 * v0 + a * d).isqrt();
-            2 * (peak - v0) * 1_000_000 / a
+            // Peak speed in µm/s, so that the square root keeps precision.
+            let peak = ((v0 * v0 + a * d) * 1_000_000).isqrt();
+            2 * (peak - v0 * 1000) * 1000 / a
         }
     }
 
@@ -86,7 +88,7 @@ pub fn next_fewest(map: &StepMap, maze: &Maze, cell: Cell, heading: Dir) -> Opti
 
 /// The time-cost plan: for every cell and axis, the least time to the
 /// goal when the mouse leaves the cell along that axis. `horizontal` and
-/// `vertical` hold the two axes, in milliseconds.
+/// `vertical` hold the two axes, in cost units (see [`TimePlan::plan`]).
 pub struct TimePlan<'a> {
     /// Cost to go when leaving east or west.
     pub horizontal: &'a mut StepMap,
@@ -94,14 +96,20 @@ pub struct TimePlan<'a> {
     pub vertical: &'a mut StepMap,
 }
 
-fn ms(us: u64) -> u16 {
-    us.div_ceil(1000).min(UNREACHABLE as u64 - 1) as u16
+/// The cost unit of a time plan, µs: a millisecond, or coarser where the
+/// slowest possible path (every cell a straight and a half turn) would not
+/// fit the 16-bit map.
+fn unit_us(maze: &Maze, limits: &MotionLimits) -> u64 {
+    let cells = (maze.width() * maze.height()) as u64;
+    let worst = cells * (limits.straight_us(1) + 2 * limits.turn_us());
+    1000u64.max(worst.div_ceil(UNREACHABLE as u64 - 1))
 }
 
 impl TimePlan<'_> {
     /// Fills both maps (Dijkstra over cell × axis, with straight runs of any
     /// length as edges, on known open sides only). Returns the plan's time
-    /// from `start` in ms, if the goal is reachable.
+    /// from `start` in cost units (1 ms, coarser only where a maze's slowest
+    /// path would overflow 16 bits), if the goal is reachable.
     pub fn plan(
         &mut self,
         maze: &Maze,
@@ -119,6 +127,8 @@ impl TimePlan<'_> {
             self.horizontal.set(g, 0);
             self.vertical.set(g, 0);
         }
+        let unit = unit_us(maze, limits);
+        let ms = |us: u64| us.div_ceil(unit).min(UNREACHABLE as u64 - 1) as u16;
         let turn = ms(limits.turn_us());
         loop {
             // The cheapest state not yet final (O(V) scan: no heap).
@@ -199,6 +209,8 @@ impl TimePlan<'_> {
         if goals.contains(cell) {
             return None;
         }
+        let unit = unit_us(maze, limits);
+        let ms = |us: u64| us.div_ceil(unit).min(UNREACHABLE as u64 - 1) as u16;
         let turn = ms(limits.turn_us()) as u32;
         let mut best: Option<(u32, Move)> = None;
         for dir in Dir::ALL {
@@ -235,5 +247,92 @@ impl TimePlan<'_> {
             }
         }
         best.map(|b| b.1)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const LIMITS: MotionLimits = MotionLimits {
+        cell_mm: 180,
+        accel_mm_s2: 2000,
+        top_speed_mm_s: 1000,
+        turn_speed_mm_s: 300,
+    };
+
+    #[test]
+    fn straight_times_follow_constant_acceleration_kinematics() {
+        // Triangular profile: peak v = √(v0² + a·d), t = 2(v − v0)/a.
+        let d = 180.0_f64;
+        let v = (300.0_f64.powi(2) + 2000.0 * d).sqrt();
+        let want = 2.0 * (v - 300.0) / 2000.0 * 1e6;
+        assert!(
+            (LIMITS.straight_us(1) as f64 - want).abs() < 50.0,
+            "{}",
+            LIMITS.straight_us(1)
+        );
+        // Trapezoid: ramps of (vmax² − v0²)/2a = 227.5 mm each, then cruise.
+        let d = 15.0 * 180.0;
+        let ramp = (1000.0_f64.powi(2) - 300.0_f64.powi(2)) / 4000.0;
+        let want = (2.0 * 700.0 / 2000.0 + (d - 2.0 * ramp) / 1000.0) * 1e6;
+        assert!((LIMITS.straight_us(15) as f64 - want).abs() < 50.0);
+        // Longer is slower, but less than proportionally (it accelerates).
+        assert!(LIMITS.straight_us(4) > LIMITS.straight_us(2));
+        assert!(LIMITS.straight_us(4) < 2 * LIMITS.straight_us(2));
+    }
+
+    #[test]
+    fn the_time_plan_prefers_one_straight_to_a_staircase_of_equal_length() {
+        // A 4 × 4 maze, all open: start (0, 0), goal (3, 3). Every monotone
+        // path has 6 cells; the least-time one has the fewest turns (one).
+        let mut maze = Maze::new(4, 4).unwrap();
+        for c in Maze::new(4, 4).unwrap().cells() {
+            for d in Dir::ALL {
+                maze.set_wall(c, d, false);
+            }
+        }
+        let mut goals = CellSet::new();
+        goals.insert(Cell::new(3, 3));
+        let (mut h, mut v) = (StepMap::new(), StepMap::new());
+        let mut plan = TimePlan {
+            horizontal: &mut h,
+            vertical: &mut v,
+        };
+        let t = plan.plan(&maze, &goals, &LIMITS, Cell::new(0, 0)).unwrap();
+        let first = plan
+            .next(&maze, &goals, &LIMITS, Cell::new(0, 0), Dir::North)
+            .unwrap();
+        assert_eq!(
+            first,
+            Move {
+                turn: Rel::Front,
+                cells: 3
+            }
+        );
+        let second = plan
+            .next(&maze, &goals, &LIMITS, Cell::new(0, 3), Dir::North)
+            .unwrap();
+        assert_eq!(
+            second,
+            Move {
+                turn: Rel::Right,
+                cells: 3
+            }
+        );
+        let want = (2 * LIMITS.straight_us(3) + LIMITS.turn_us()).div_ceil(1000);
+        assert!((t as u64).abs_diff(want) <= 2, "{t} vs {want}");
+    }
+
+    #[test]
+    fn a_turn_costs_more_than_the_straight_half_cells_it_replaces() {
+        assert!(LIMITS.turn_us() > 0);
+        // Quarter arc of 90 mm at 0.3 m/s is 471 ms; less the 300 ms of the
+        // two half cells: about 171 ms.
+        assert!(
+            (LIMITS.turn_us() as i64 - 171_000).abs() < 2_000,
+            "{}",
+            LIMITS.turn_us()
+        );
     }
 }

@@ -355,7 +355,7 @@ impl Brain {
 
     /// Plans a fast run over the known maze from the current cell (the
     /// maps of the search are reused). Returns the plan's length: cells for
-    /// [`RouteKind::FewestCells`], milliseconds for [`RouteKind::LeastTime`];
+    /// [`RouteKind::FewestCells`], time-cost units (1 ms on classic mazes) for [`RouteKind::LeastTime`];
     /// None when no known path leads to the goal.
     pub fn plan_fast_run(&mut self, kind: RouteKind, limits: &MotionLimits) -> Option<u16> {
         match kind {
@@ -533,8 +533,16 @@ impl Brain {
                 && self
                     .maze
                     .neighbour(cell, dir)
-                    .is_some_and(|n| !self.maze.is_fully_known(n) && !self.dead.contains(n))
+                    .is_some_and(|n| self.worth_entering(n))
         })
+    }
+
+    /// A cell still worth entering: one with unknown sides (not marked
+    /// dead), or, while looking for the goal, a goal cell (the mouse must be
+    /// in it, however well its walls are known).
+    fn worth_entering(&self, cell: Cell) -> bool {
+        (!self.maze.is_fully_known(cell) && !self.dead.contains(cell))
+            || (self.phase == Phase::ToGoal && self.is_goal(cell))
     }
 
     fn depth_first_step(&mut self) -> Option<Rel> {
@@ -558,11 +566,12 @@ impl Brain {
         // unexplored way, over the shortest known path. The target is kept
         // until reached, so that the walk there cannot flip between targets.
         let mut target = CellSet::new();
-        if let Some(t) = self.backtrack_to {
-            if t != self.pos && self.unexplored_branch(t, Dir::North, &FRL).is_some() {
-                target.insert(t);
-                return self.step_to_known(&target);
-            }
+        if let Some(t) = self.backtrack_to
+            && t != self.pos
+            && self.unexplored_branch(t, Dir::North, &FRL).is_some()
+        {
+            target.insert(t);
+            return self.step_to_known(&target);
         }
         self.backtrack_to = None;
         let mut cell = self.pos;
@@ -597,18 +606,15 @@ impl Brain {
         self.step_to_known(&targets)
     }
 
-    /// Known cells with an unexplored open neighbour, and the unexplored
-    /// cells reachable over known open sides (the search frontier).
+    /// The cells worth entering that are reachable over known open sides
+    /// (the search frontier).
     fn frontier(&mut self) -> CellSet {
         let start = self.start_set();
         self.aux
             .flood(&self.maze, &start, Unknown::Wall, &CellSet::new());
         let mut set = CellSet::new();
         for c in self.maze.cells() {
-            if self.aux.get(c) != UNREACHABLE
-                && !self.maze.is_fully_known(c)
-                && !self.dead.contains(c)
-            {
+            if self.aux.get(c) != UNREACHABLE && self.worth_entering(c) {
                 set.insert(c);
             }
         }
@@ -629,10 +635,10 @@ impl Brain {
         {
             Some(rel) => {
                 let dir = self.heading.turn(rel);
-                if let Some(next) = self.maze.neighbour(self.pos, dir) {
-                    if !self.maze.is_fully_known(next) {
-                        self.set_parent(next, dir.opposite());
-                    }
+                if let Some(next) = self.maze.neighbour(self.pos, dir)
+                    && self.worth_entering(next)
+                {
+                    self.set_parent(next, dir.opposite());
                 }
                 Some(rel)
             }
@@ -757,5 +763,103 @@ impl Brain {
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn brain(strategy: Strategy, x: u8, y: u8, heading: Dir) -> Brain {
+        let mut goals = CellSet::new();
+        goals.insert(Cell::new(7, 7));
+        let config = SearchConfig {
+            width: 16,
+            height: 16,
+            start: Cell::new(x, y),
+            heading,
+            goals,
+            strategy,
+        };
+        Brain::new(&config).unwrap()
+    }
+
+    #[test]
+    fn centripetal_fork_order_follows_the_quadrant_table() {
+        use Rel::{Front as F, Left as L, Right as R};
+        let cases = [
+            // (x, y, heading, first three preferences), thesis §3.6 table.
+            (12, 3, Dir::North, [F, L, R]),
+            (12, 3, Dir::East, [L, F, R]),
+            (12, 3, Dir::South, [R, F, L]),
+            (12, 3, Dir::West, [F, R, L]),
+            (12, 12, Dir::North, [L, F, R]),
+            (12, 12, Dir::East, [R, F, L]),
+            (12, 12, Dir::South, [F, R, L]),
+            (12, 12, Dir::West, [F, L, R]),
+            (3, 3, Dir::North, [F, R, L]),
+            (3, 3, Dir::East, [F, L, R]),
+            (3, 3, Dir::South, [L, F, R]),
+            (3, 3, Dir::West, [R, F, L]),
+            (3, 12, Dir::North, [R, F, L]),
+            (3, 12, Dir::East, [F, R, L]),
+            (3, 12, Dir::South, [F, L, R]),
+            (3, 12, Dir::West, [L, F, R]),
+        ];
+        for (x, y, h, want) in cases {
+            let order = brain(Strategy::FloodCentripetal, x, y, h).fork_order();
+            assert_eq!(order[..3], want, "({x}, {y}) heading {h:?}");
+            assert_eq!(order[3], Rel::Back);
+        }
+        // Every listed preference turns towards the centre first where it can.
+        assert_eq!(
+            brain(Strategy::Dfs, 12, 3, Dir::East).fork_order()[0],
+            Rel::Front
+        );
+    }
+
+    #[test]
+    fn strategy_names_round_trip() {
+        for s in Strategy::ALL {
+            assert_eq!(Strategy::from_name(s.name()), Some(s));
+        }
+        assert_eq!(Strategy::from_name("astar"), None);
+    }
+
+    #[test]
+    fn config_errors_are_reported_not_panicked() {
+        let mut goals = CellSet::new();
+        goals.insert(Cell::new(20, 20));
+        let mut c = SearchConfig {
+            width: 16,
+            height: 16,
+            start: Cell::new(0, 0),
+            heading: Dir::North,
+            goals,
+            strategy: Strategy::Optimal,
+        };
+        assert_eq!(Brain::new(&c).err(), Some(ConfigError::NoGoal));
+        c.start = Cell::new(16, 0);
+        c.goals.insert(Cell::new(7, 7));
+        assert_eq!(Brain::new(&c).err(), Some(ConfigError::StartOutside));
+        c.width = 40;
+        assert!(matches!(Brain::new(&c).err(), Some(ConfigError::Size(_))));
+    }
+
+    #[test]
+    fn optimistic_flood_walks_straight_to_the_goal_of_an_open_maze() {
+        let mut b = brain(Strategy::Optimal, 7, 0, Dir::North);
+        for step in 0..7 {
+            b.sense(Walls::default());
+            assert_eq!(
+                b.decide(),
+                Decision::Go(Move {
+                    turn: Rel::Front,
+                    cells: 1
+                }),
+                "step {step}"
+            );
+        }
+        assert_eq!(b.position(), Cell::new(7, 7));
     }
 }

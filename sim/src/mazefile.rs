@@ -144,12 +144,12 @@ fn err(file: &str, line: usize, column: usize, expected: impl Into<String>) -> P
 /// The centre cells of a maze: 2 × 2 for even sides, fewer for odd.
 pub fn centre(width: usize, height: usize) -> CellSet {
     let mut set = CellSet::new();
-    let xs = if width % 2 == 0 {
+    let xs = if width.is_multiple_of(2) {
         width / 2 - 1..=width / 2
     } else {
         width / 2..=width / 2
     };
-    let ys = if height % 2 == 0 {
+    let ys = if height.is_multiple_of(2) {
         height / 2 - 1..=height / 2
     } else {
         height / 2..=height / 2
@@ -185,7 +185,7 @@ fn parse_grid(text: &str, file: &str, format: Format) -> Result<MazeFile, ParseE
         }
     }
     let top = lines[0].trim_end();
-    if top.len() < 5 || (top.len() - 1) % 4 != 0 {
+    if top.len() < 5 || !(top.len() - 1).is_multiple_of(4) {
         return Err(err(
             file,
             line_no(0),
@@ -194,7 +194,7 @@ fn parse_grid(text: &str, file: &str, format: Format) -> Result<MazeFile, ParseE
         ));
     }
     let width = (top.len() - 1) / 4;
-    if lines.len() < 3 || lines.len() % 2 == 0 {
+    if lines.len() < 3 || lines.len().is_multiple_of(2) {
         return Err(err(
             file,
             line_no(lines.len()),
@@ -325,15 +325,13 @@ fn parse_grid(text: &str, file: &str, format: Format) -> Result<MazeFile, ParseE
             for x in 0..width {
                 let cell = Cell::new(x as u8, y as u8);
                 match chars[4 * x + 2] {
-                    'S' => {
-                        if start.replace(cell).is_some() {
-                            return Err(err(
-                                file,
-                                line_no(i),
-                                4 * x + 3,
-                                "one start cell 'S' (found a second)",
-                            ));
-                        }
+                    'S' if start.replace(cell).is_some() => {
+                        return Err(err(
+                            file,
+                            line_no(i),
+                            4 * x + 3,
+                            "one start cell 'S' (found a second)",
+                        ));
                     }
                     'G' => goals.insert(cell),
                     _ => {}

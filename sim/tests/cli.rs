@@ -1,0 +1,141 @@
+//! The `mousetwin` command line, run as a user runs it.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn mousetwin(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_mousetwin"))
+        .args(args)
+        .output()
+        .expect("runs")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn temp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("mousetwin-cli-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn solve_on_the_embedded_default_maze_prints_counts_and_the_path() {
+    let o = mousetwin(&["solve"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(out.contains("outcome: solved"), "{out}");
+    assert!(out.contains("cells walked in the whole search:"));
+    assert!(out.contains("proven"));
+    assert!(out.lines().any(|l| l.contains('*')), "the path is drawn");
+    assert!(out.lines().any(|l| l.starts_with("| S |")));
+}
+
+#[test]
+fn every_command_has_help() {
+    for args in [
+        vec!["--help"],
+        vec!["solve", "--help"],
+        vec!["compare", "--help"],
+        vec!["maze", "--help"],
+        vec!["maze", "generate", "--help"],
+        vec!["maze", "validate", "--help"],
+        vec!["maze", "convert", "--help"],
+        vec!["bench", "search", "--help"],
+    ] {
+        let o = mousetwin(&args);
+        assert!(o.status.success(), "{args:?}");
+        assert!(stdout(&o).contains("Usage"), "{args:?}");
+    }
+}
+
+#[test]
+fn bad_input_fails_with_a_located_message() {
+    let dir = temp("bad");
+    let bad = dir.join("bad.txt");
+    std::fs::write(&bad, "o---o---o\n|   |   |\no---x---o\n").unwrap();
+    let o = mousetwin(&["solve", bad.to_str().unwrap()]);
+    assert!(!o.status.success());
+    let err = stderr(&o);
+    assert!(err.contains("bad.txt:3:5: expected a post 'o'"), "{err}");
+    let o = mousetwin(&["solve", "--algorithm", "astar"]);
+    assert!(!o.status.success());
+    assert!(
+        stderr(&o).contains("flood-centripetal"),
+        "lists the algorithms"
+    );
+    let o = mousetwin(&["solve", dir.join("none.txt").to_str().unwrap()]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("none.txt"));
+}
+
+#[test]
+fn generate_validate_convert_and_compare_work_together() {
+    let dir = temp("flow");
+    let a = dir.join("a.txt");
+    let o = mousetwin(&["maze", "generate", "--seed", "5", "-o", a.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = mousetwin(&["maze", "validate", "--strict", a.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stdout(&o));
+    assert_eq!(stdout(&o).matches("ok  ").count(), 7);
+    let k = dir.join("b.maze");
+    let o = mousetwin(&["maze", "convert", a.to_str().unwrap(), k.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(std::fs::read_to_string(&k).unwrap().starts_with("+---"));
+    let o = mousetwin(&[
+        "compare",
+        dir.to_str().unwrap(),
+        "--format",
+        "json",
+        "--algorithms",
+        "optimal,dfs",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let doc: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(
+        doc["runs"].as_array().unwrap().len(),
+        4,
+        "2 mazes × 2 algorithms"
+    );
+    assert_eq!(doc["summary"][0]["algorithm"], "optimal");
+    assert_eq!(doc["summary"][0]["shortest"], 2);
+    let o = mousetwin(&["compare", dir.to_str().unwrap(), "--format", "csv"]);
+    assert_eq!(stdout(&o).lines().count(), 1 + 2 * 5);
+    // A broken rule makes --strict fail.
+    let open = dir.join("open.txt");
+    std::fs::write(
+        &open,
+        "o---o---o\n|       |\no   o   o\n| S     |\no---o---o\n",
+    )
+    .unwrap();
+    let o = mousetwin(&["maze", "validate", "--strict", open.to_str().unwrap()]);
+    assert!(!o.status.success());
+    assert!(stdout(&o).contains("warn"));
+}
+
+#[test]
+fn compare_on_the_shared_classic_mazes_reports_two_unsolvable() {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/mazes/classic");
+    if !dir.is_dir() {
+        println!("notice: {} is absent; skipping", dir.display());
+        return;
+    }
+    let o = mousetwin(&[
+        "compare",
+        dir.to_str().unwrap(),
+        "--algorithms",
+        "optimal",
+        "--format",
+        "json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let doc: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let s = &doc["summary"][0];
+    assert_eq!(s["no_path"], 2);
+    assert_eq!(s["solved"], s["shortest"]);
+}
