@@ -217,7 +217,7 @@ fn solve(file: &MazeFile, algorithm: Strategy) -> Result<ExitCode> {
     }
     println!("mms score: {:.1}", r.score);
     let path = r.timed.as_ref().map(|t| t.path.clone()).unwrap_or_default();
-    print!("{}", grid::render(file, &path));
+    print!("{}", mazefile::draw_path(file, &path));
     Ok(if r.outcome == Outcome::Stuck {
         ExitCode::FAILURE
     } else {

@@ -467,32 +467,37 @@ fn parse_num(text: &str, file: &str) -> Result<MazeFile, ParseError> {
 /// Writes a maze as micromouseonline/mazefiles text (the maze must be fully
 /// known: that format has no unknown walls).
 pub fn to_mazefiles(file: &MazeFile) -> Result<String, String> {
-    draw(file, 'o', |side| match side {
-        Side::Unknown => None,
-        _ => Some(()),
-    })
+    draw(file, 'o', false, &CellSet::new())
 }
 
 /// Writes a maze as kerikun11 `.maze` text (`.` for unknown walls).
 pub fn to_kerikun(file: &MazeFile) -> Result<String, String> {
-    draw(file, '+', |_| Some(()))
+    draw(file, '+', true, &CellSet::new())
 }
 
-fn draw(file: &MazeFile, post: char, allow: impl Fn(Side) -> Option<()>) -> Result<String, String> {
+/// The maze as mazefiles-style text with the cells of `path` marked `*`
+/// (start `S` and goal `G` keep their marks; unknown walls show as `.`).
+pub fn draw_path(file: &MazeFile, path: &[Cell]) -> String {
+    let mut marked = CellSet::new();
+    path.iter().for_each(|&c| marked.insert(c));
+    draw(file, 'o', true, &marked).unwrap_or_else(|e| e)
+}
+
+fn draw(file: &MazeFile, post: char, unknown_ok: bool, marked: &CellSet) -> Result<String, String> {
     let m = &file.maze;
     let (w, h) = (m.width(), m.height());
     let mut out = String::new();
     let side = |c: Cell, d: Dir| -> Result<Side, String> {
-        let s = m.side(c, d);
-        allow(s).map(|_| s).ok_or_else(|| {
-            format!(
+        match m.side(c, d) {
+            Side::Unknown if !unknown_ok => Err(format!(
                 "({}, {}) {d:?} is unknown; this format has no unknown walls",
                 c.x, c.y
-            )
-        })
+            )),
+            s => Ok(s),
+        }
     };
     for row in (0..=h).rev() {
-        // Post row on the north side of cell row `row` − 1.
+        // The post row on the south side of cell row `row` (the top: north).
         for x in 0..w {
             out.push(post);
             let s = if row == h {
@@ -511,12 +516,12 @@ fn draw(file: &MazeFile, post: char, allow: impl Fn(Side) -> Option<()>) -> Resu
         if row == 0 {
             break;
         }
-        let y = row - 1;
+        let y = (row - 1) as u8;
         for x in 0..=w {
             let s = if x == w {
                 Side::Wall
             } else {
-                side(Cell::new(x as u8, y as u8), Dir::West)?
+                side(Cell::new(x as u8, y), Dir::West)?
             };
             out.push(match s {
                 Side::Wall => '|',
@@ -524,11 +529,13 @@ fn draw(file: &MazeFile, post: char, allow: impl Fn(Side) -> Option<()>) -> Resu
                 Side::Unknown => '.',
             });
             if x < w {
-                let c = Cell::new(x as u8, y as u8);
+                let c = Cell::new(x as u8, y);
                 let mark = if c == file.start {
                     'S'
                 } else if file.goals.contains(c) {
                     'G'
+                } else if marked.contains(c) {
+                    '*'
                 } else {
                     ' '
                 };

@@ -23,3 +23,16 @@ pub fn shared_mazes(set: &str) -> Option<PathBuf> {
         None
     }
 }
+
+/// Every maze file of `../shared/mazes/<set>`, read (each must read), or
+/// None where the folder is absent.
+pub fn read_shared(set: &str) -> Option<Vec<mousetwin::mazefile::MazeFile>> {
+    let dir = shared_mazes(set)?;
+    let paths = mousetwin::compare::maze_paths(&[dir]).expect("listing the maze folder");
+    Some(
+        mousetwin::compare::read_all(&paths)
+            .into_iter()
+            .map(|r| r.expect("a shared maze reads"))
+            .collect(),
+    )
+}

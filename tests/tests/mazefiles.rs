@@ -206,3 +206,33 @@ fn every_shared_maze_file_reads_or_fails_with_a_located_error() {
         }
     }
 }
+
+#[test]
+fn no_single_character_change_makes_a_reader_panic() {
+    // Every position of a valid file, replaced by each of a set of awkward
+    // characters, in every format: an answer (Ok or a located Err), never a
+    // panic.
+    let kerikun = SMALL.replace('o', "+");
+    let num = "0 0 0 1 1 1\n0 1 1 0 0 1\n1 0 0 0 1 1\n1 1 1 1 0 0\n";
+    for (text, format) in [
+        (SMALL, Format::Mazefiles),
+        (kerikun.as_str(), Format::Kerikun),
+        (kerikun.as_str(), Format::Map),
+        (num, Format::Num),
+    ] {
+        for (i, _) in text.char_indices() {
+            for c in [
+                '\n', ' ', 'o', '+', '|', '-', '.', 'G', 'S', '9', 'ß', '\t', '\r',
+            ] {
+                let mut t = String::from(&text[..i]);
+                t.push(c);
+                t.push_str(&text[i + 1..]);
+                if let Err(e) = parse(&t, format) {
+                    assert!(e.line <= t.lines().count() + 1, "{e}");
+                }
+                // Truncation at every point.
+                let _ = parse(&text[..i], format);
+            }
+        }
+    }
+}

@@ -2,18 +2,13 @@
 
 use firmware_core::{Outcome, Strategy};
 use mousetwin::compare;
-use mousetwin_tests::shared_mazes;
+use mousetwin_tests::{read_shared, shared_mazes};
 
 #[test]
 fn every_algorithm_solves_every_solvable_classic_maze_and_optimal_is_proven_and_short() {
-    let Some(dir) = shared_mazes("classic") else {
+    let Some(mazes) = read_shared("classic") else {
         return;
     };
-    let paths = compare::maze_paths(&[dir]).unwrap();
-    let mazes: Vec<_> = compare::read_all(&paths)
-        .into_iter()
-        .map(|r| r.unwrap())
-        .collect();
     assert!(mazes.len() >= 400, "{} mazes", mazes.len());
     let reports: Vec<_> = compare::run_all(&mazes, &Strategy::ALL, || {})
         .into_iter()
@@ -83,14 +78,9 @@ fn every_algorithm_solves_every_solvable_classic_maze_and_optimal_is_proven_and_
 
 #[test]
 fn half_size_mazes_run_on_the_same_code_path() {
-    let Some(dir) = shared_mazes("halfsize") else {
+    let Some(mazes) = read_shared("halfsize") else {
         return;
     };
-    let paths = compare::maze_paths(&[dir]).unwrap();
-    let mazes: Vec<_> = compare::read_all(&paths)
-        .into_iter()
-        .map(|r| r.unwrap())
-        .collect();
     assert!(mazes.iter().any(|m| m.maze.width() == 32));
     for r in compare::run_all(&mazes, &[Strategy::Optimal], || {}) {
         let r = r.unwrap();
