@@ -330,11 +330,6 @@ impl CellSet {
         self.rows.iter().map(|r| r.count_ones() as usize).sum()
     }
 
-    /// Removes every cell.
-    pub fn clear(&mut self) {
-        self.rows = [0; MAX_SIDE];
-    }
-
     /// The bits of row `y` (bit x = cell (x, y)).
     pub fn row(&self, y: usize) -> u32 {
         self.rows[y]

@@ -219,21 +219,6 @@ impl Brain {
         &self.maze
     }
 
-    /// The goal cells.
-    pub fn goals(&self) -> &CellSet {
-        &self.goals
-    }
-
-    /// The start cell.
-    pub fn start(&self) -> Cell {
-        self.start
-    }
-
-    /// The strategy in use.
-    pub fn strategy(&self) -> Strategy {
-        self.strategy
-    }
-
     /// The cell the brain believes the mouse is in.
     pub fn position(&self) -> Cell {
         self.pos
@@ -259,11 +244,6 @@ impl Brain {
         &self.dead
     }
 
-    /// The step map of the last flood the brain made (for display).
-    pub fn step_map(&self) -> &StepMap {
-        &self.map
-    }
-
     /// Whether `cell` is a goal cell.
     pub fn is_goal(&self, cell: Cell) -> bool {
         self.goals.contains(cell)
@@ -278,20 +258,6 @@ impl Brain {
         self.maze.set_wall(pos, h.turn(Rel::Right), walls.right);
         self.mark_dead_end();
         self.mark_closed_loop();
-    }
-
-    /// Puts the mouse back at the start (a touch under the rules): the map
-    /// and the marks are kept, the search goes on from the start.
-    pub fn reset_to_start(&mut self, heading: Dir) {
-        self.pos = self.start;
-        self.heading = heading;
-        if self.phase != Phase::Done {
-            self.phase = if self.cells_to_goal.is_some() && self.strategy == Strategy::Optimal {
-                Phase::Explore
-            } else {
-                Phase::ToGoal
-            };
-        }
     }
 
     /// Chooses the next move and updates the believed position to where it
