@@ -560,9 +560,7 @@ impl Brain {
     }
 
     fn breadth_first_step(&mut self) -> Option<Rel> {
-        let start = self.start_set();
-        self.aux
-            .flood(&self.maze, &start, Unknown::Wall, &CellSet::new());
+        // `frontier` leaves the distances from the start in `aux`.
         let frontier = self.frontier();
         let level = frontier.iter().map(|c| self.aux.get(c)).min();
         let mut targets = CellSet::new();
@@ -573,7 +571,8 @@ impl Brain {
     }
 
     /// The cells worth entering that are reachable over known open sides
-    /// (the search frontier).
+    /// (the search frontier). Leaves the known-cell distances from the start
+    /// in `aux`.
     fn frontier(&mut self) -> CellSet {
         let start = self.start_set();
         self.aux
