@@ -9,18 +9,27 @@
 //! - [`flood`]: the step map (flood fill) and the contour map of §4.
 //! - [`search`]: the search strategies and the search-run brain (§3.5–3.6).
 //! - [`path`]: fast-run plans, fewest cells and least time.
+//! - [`accel`]: the stepper acceleration table of §4.2.
+//! - [`motor`]: one stepper's drive, legs of steps under a speed profile.
+//! - [`run`]: the run state machine and the board's entry points.
 #![no_std]
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod accel;
 pub mod flood;
 pub mod maze;
+pub mod motor;
 pub mod path;
+pub mod run;
 pub mod search;
 
 pub use flood::{StepMap, UNREACHABLE, Unknown};
 pub use maze::{Cell, CellSet, Dir, MAX_SIDE, Maze, Rel, Side};
+pub use accel::AccelTable;
+pub use motor::Motor;
 pub use path::MotionLimits;
+pub use run::{Board, Config, Firmware, FirmwareError, RunState, Tables};
 pub use search::{Brain, Decision, Move, Outcome, Phase, RouteKind, SearchConfig, Strategy, Walls};
 
 #[cfg(test)]

@@ -219,6 +219,11 @@ impl Brain {
         &self.maze
     }
 
+    /// The start cell.
+    pub fn start(&self) -> Cell {
+        self.start
+    }
+
     /// The cell the brain believes the mouse is in.
     pub fn position(&self) -> Cell {
         self.pos
@@ -352,6 +357,26 @@ impl Brain {
                 plan.next(&self.maze, &self.goals, limits, self.pos, self.heading)?
             }
         };
+        self.advance(mv)
+    }
+
+    /// Plans the way back to the start over known-open sides, fewest cells
+    /// (between fast runs). Returns its length; None when no known path
+    /// leads there.
+    pub fn plan_home(&mut self) -> Option<u16> {
+        let start = self.start_set();
+        path::plan_fewest(&mut self.map, &self.maze, &start, self.pos)
+    }
+
+    /// The next move of the way home planned by [`Brain::plan_home`], which
+    /// it then follows; None at the start.
+    pub fn next_home_move(&mut self) -> Option<Move> {
+        let mv = path::next_fewest(&self.map, &self.maze, self.pos, self.heading)?;
+        self.advance(mv)
+    }
+
+    /// Moves the believed pose along `mv`.
+    fn advance(&mut self, mv: Move) -> Option<Move> {
         self.heading = self.heading.turn(mv.turn);
         for _ in 0..mv.cells {
             self.pos = self.maze.neighbour(self.pos, self.heading)?;

@@ -1,0 +1,232 @@
+//! One stepper motor's drive: legs of steps whose timer counts come from the
+//! acceleration table, advanced by the motor's timer interrupt.
+
+use crate::accel::AccelTable;
+
+/// The two drive motors.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Motor {
+    /// The left wheel's motor.
+    Left = 0,
+    /// The right wheel's motor.
+    Right = 1,
+}
+
+/// How a leg's step rate evolves.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Profile {
+    /// Along the table: accelerate toward index `top`, and decelerate in
+    /// time to end the leg at index `end` (one index per step, both ways).
+    Ramp {
+        /// Cruise index.
+        top: u16,
+        /// Index of the leg's last step.
+        end: u16,
+    },
+    /// Hold the entry index with the counts scaled by `num / den`: the inner
+    /// wheel of a continuous turn runs at K = den / num of the outer's speed.
+    Scaled {
+        /// Numerator of the count scale.
+        num: u16,
+        /// Denominator of the count scale.
+        den: u16,
+    },
+}
+
+/// A run of steps in one direction under one profile.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Leg {
+    /// Steps to issue (a skipped step counts as issued).
+    pub steps: u32,
+    /// Wheel turning forward.
+    pub forward: bool,
+    /// Speed profile.
+    pub profile: Profile,
+}
+
+/// What one timer match did.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Tick {
+    /// The step pulse issued (direction), None for a skipped step.
+    pub pulse: Option<bool>,
+    /// Whether this was the leg's last step.
+    pub leg_done: bool,
+}
+
+/// The drive state of one motor.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Drive {
+    index: u16,
+    moving: bool,
+    leg: Option<Leg>,
+    remaining: u32,
+    skip: bool,
+}
+
+impl Drive {
+    /// Starts `leg` and returns the timer count to the first step.
+    pub fn begin(&mut self, leg: Leg, table: &AccelTable) -> u32 {
+        self.leg = Some(leg);
+        self.remaining = leg.steps;
+        if self.moving {
+            self.index = self.next_index(leg, leg.steps);
+        }
+        self.counts(table)
+    }
+
+    /// Steps left in the current leg.
+    pub fn remaining(&self) -> u32 {
+        self.remaining
+    }
+
+    /// The current leg, if any.
+    pub fn leg(&self) -> Option<Leg> {
+        self.leg
+    }
+
+    /// Sets the steps left in the current leg (front-wall alignment).
+    pub fn set_remaining(&mut self, steps: u32) {
+        if self.leg.is_some() {
+            self.remaining = steps.max(1);
+        }
+    }
+
+    /// Skips the next step (posture correction); false if one is pending.
+    pub fn skip_next(&mut self) -> bool {
+        let fresh = !self.skip && self.leg.is_some();
+        self.skip = true;
+        fresh
+    }
+
+    /// Comes to rest: the next leg starts from the table's first step.
+    pub fn halt(&mut self) {
+        *self = Drive::default();
+    }
+
+    /// The timer match: issues the step and prepares the next one. Returns
+    /// the tick and, if the leg goes on, the count to its next step.
+    pub fn tick(&mut self, table: &AccelTable) -> (Tick, Option<u32>) {
+        let Some(leg) = self.leg else {
+            return (
+                Tick {
+                    pulse: None,
+                    leg_done: false,
+                },
+                None,
+            );
+        };
+        let pulse = if core::mem::take(&mut self.skip) {
+            None
+        } else {
+            Some(leg.forward)
+        };
+        self.remaining = self.remaining.saturating_sub(1);
+        self.moving = true;
+        if self.remaining == 0 {
+            self.leg = None;
+            return (
+                Tick {
+                    pulse,
+                    leg_done: true,
+                },
+                None,
+            );
+        }
+        self.index = self.next_index(leg, self.remaining);
+        (
+            Tick {
+                pulse,
+                leg_done: false,
+            },
+            Some(self.counts(table)),
+        )
+    }
+
+    /// The index of the next step when `left` steps remain (including it):
+    /// the fastest of one index down, the same or one up that stays under
+    /// `top` and can still ramp down to `end` over the steps after it.
+    fn next_index(&self, leg: Leg, left: u32) -> u16 {
+        match leg.profile {
+            Profile::Scaled { .. } => self.index,
+            Profile::Ramp { top, end } => {
+                let i = self.index;
+                let fits = |j: u16| j <= top && (j.saturating_sub(end) as u32) < left;
+                if fits(i + 1) {
+                    i + 1
+                } else if fits(i) {
+                    i
+                } else {
+                    i.saturating_sub(1)
+                }
+            }
+        }
+    }
+
+    fn counts(&self, table: &AccelTable) -> u32 {
+        let c = table.count(self.index);
+        match self.leg.map(|l| l.profile) {
+            Some(Profile::Scaled { num, den }) => {
+                (c as u64 * num as u64 / den.max(1) as u64).min(u32::MAX as u64) as u32
+            }
+            _ => c,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_ramp_leg_accelerates_cruises_and_stops_on_the_slowest_step() {
+        let table = AccelTable::new(50_000_000, 1000);
+        let mut d = Drive::default();
+        let leg = Leg {
+            steps: 300,
+            forward: true,
+            profile: Profile::Ramp { top: 100, end: 0 },
+        };
+        let mut counts = [0u32; 300];
+        counts[0] = d.begin(leg, &table);
+        let mut n = 1;
+        loop {
+            let (tick, next) = d.tick(&table);
+            assert_eq!(tick.pulse, Some(true));
+            match next {
+                Some(c) => {
+                    counts[n] = c;
+                    n += 1;
+                }
+                None => break,
+            }
+        }
+        assert_eq!(n, 300);
+        assert_eq!(counts[0], table.count(0));
+        assert_eq!(counts[100], table.count(100));
+        assert_eq!(counts[150], table.count(100));
+        // The last step is the ramp's first count again: ended at rest.
+        assert_eq!(counts[299], table.count(0));
+        for w in counts[..101].windows(2) {
+            assert!(w[1] < w[0]);
+        }
+    }
+
+    #[test]
+    fn a_skipped_step_is_counted_without_a_pulse() {
+        let table = AccelTable::new(50_000_000, 1000);
+        let mut d = Drive::default();
+        d.begin(
+            Leg {
+                steps: 3,
+                forward: false,
+                profile: Profile::Ramp { top: 5, end: 0 },
+            },
+            &table,
+        );
+        assert!(d.skip_next());
+        assert_eq!(d.tick(&table).0.pulse, None);
+        assert_eq!(d.tick(&table).0.pulse, Some(false));
+        let (last, next) = d.tick(&table);
+        assert!(last.leg_done && next.is_none());
+    }
+}
