@@ -75,8 +75,7 @@ impl AccelTable {
     /// `f_hz` (0 when even the first step is faster).
     pub fn index_for(&self, f_hz: u32, steps_per_s: u32) -> u16 {
         let mut n = 0;
-        while n + 1 < TABLE_LEN && (self.counts[n + 1] as u64) * steps_per_s as u64 >= f_hz as u64
-        {
+        while n + 1 < TABLE_LEN && (self.counts[n + 1] as u64) * steps_per_s as u64 >= f_hz as u64 {
             n += 1;
         }
         n as u16

@@ -24,9 +24,9 @@ pub mod path;
 pub mod run;
 pub mod search;
 
+pub use accel::AccelTable;
 pub use flood::{StepMap, UNREACHABLE, Unknown};
 pub use maze::{Cell, CellSet, Dir, MAX_SIDE, Maze, Rel, Side};
-pub use accel::AccelTable;
 pub use motor::Motor;
 pub use path::MotionLimits;
 pub use run::{Board, Config, Firmware, FirmwareError, RunState, Tables};

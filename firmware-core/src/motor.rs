@@ -3,6 +3,9 @@
 
 use crate::accel::AccelTable;
 
+/// Intervals over which [`Drive::lag_one_step`] spreads one step.
+pub const STRETCH: u8 = 8;
+
 /// The two drive motors.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Motor {
@@ -23,13 +26,18 @@ pub enum Profile {
         /// Index of the leg's last step.
         end: u16,
     },
-    /// Hold the entry index with the counts scaled by `num / den`: the inner
-    /// wheel of a continuous turn runs at K = den / num of the outer's speed.
+    /// Hold the entry index with the counts scaled: the inner wheel of a
+    /// continuous turn. Over the first and last `ramp` steps the scale
+    /// moves linearly between 1 and `num / den` (the wheels' speeds change
+    /// smoothly); in between the inner wheel runs at `den / num` of the
+    /// outer's speed.
     Scaled {
-        /// Numerator of the count scale.
+        /// Numerator of the full count scale.
         num: u16,
-        /// Denominator of the count scale.
+        /// Denominator of the full count scale.
         den: u16,
+        /// Steps of the scale's ramp at each end (at least 1).
+        ramp: u16,
     },
 }
 
@@ -61,6 +69,7 @@ pub(crate) struct Drive {
     leg: Option<Leg>,
     remaining: u32,
     skip: bool,
+    stretch: u8,
 }
 
 impl Drive {
@@ -93,9 +102,25 @@ impl Drive {
 
     /// Skips the next step (posture correction); false if one is pending.
     pub fn skip_next(&mut self) -> bool {
-        let fresh = !self.skip && self.leg.is_some();
-        self.skip = true;
+        let fresh = !self.skip && self.stretch == 0 && self.leg.is_some();
+        self.skip |= fresh;
         fresh
+    }
+
+    /// Falls one step behind gently: the next [`STRETCH`] intervals are
+    /// each 1/[`STRETCH`] longer (at speed a skipped step would jolt the
+    /// rotor out of step). False if a correction is pending.
+    pub fn lag_one_step(&mut self) -> bool {
+        let fresh = !self.skip && self.stretch == 0 && self.leg.is_some();
+        if fresh {
+            self.stretch = STRETCH;
+        }
+        fresh
+    }
+
+    /// The timer count of the current speed (unscaled).
+    pub fn counts_now(&self, table: &AccelTable) -> u32 {
+        table.count(self.index)
     }
 
     /// Comes to rest: the next leg starts from the table's first step.
@@ -133,12 +158,13 @@ impl Drive {
             );
         }
         self.index = self.next_index(leg, self.remaining);
+        let counts = self.counts(table);
         (
             Tick {
                 pulse,
                 leg_done: false,
             },
-            Some(self.counts(table)),
+            Some(counts),
         )
     }
 
@@ -162,14 +188,22 @@ impl Drive {
         }
     }
 
-    fn counts(&self, table: &AccelTable) -> u32 {
-        let c = table.count(self.index);
-        match self.leg.map(|l| l.profile) {
-            Some(Profile::Scaled { num, den }) => {
-                (c as u64 * num as u64 / den.max(1) as u64).min(u32::MAX as u64) as u32
+    fn counts(&mut self, table: &AccelTable) -> u32 {
+        let mut c = table.count(self.index) as u64;
+        if let Some(leg) = self.leg {
+            if let Profile::Scaled { num, den, ramp } = leg.profile {
+                // Step k (1-based) of the leg is the one this count times.
+                let k = (leg.steps - self.remaining + 1) as u64;
+                let (num, den, ramp) = (num as u64, den.max(1) as u64, ramp.max(1) as u64);
+                let edge = k.min(leg.steps as u64 + 1 - k).min(ramp);
+                c = c * (den * ramp + (num.saturating_sub(den)) * edge) / (den * ramp);
             }
-            _ => c,
         }
+        if self.stretch > 0 {
+            self.stretch -= 1;
+            c += c / STRETCH as u64;
+        }
+        c.min(u32::MAX as u64) as u32
     }
 }
 

@@ -35,9 +35,12 @@ pub const SIDE_NEAR: u8 = 0x03;
 pub const DIAG_CLOSE: u8 = 0x01;
 /// Front sensor (U3) bit: a wall ahead, within the next cell.
 pub const FRONT_WALL: u8 = 0x01;
+/// Front sensor bit (the twin's addition to table 4.2): the wall ahead is
+/// as near as it is just before the edge of the cell it closes.
+pub const FRONT_EDGE: u8 = 0x02;
 /// Front sensor bit (the twin's addition to table 4.2): the wall is at the
 /// alignment distance.
-pub const FRONT_NEAR: u8 = 0x02;
+pub const FRONT_NEAR: u8 = 0x04;
 
 /// Steps before a cell edge at which the walls are read and the brain
 /// decides, so that the next move is queued before the edge.
@@ -69,6 +72,15 @@ pub struct Config {
     /// Travel left to the stop point when the front sensor first reports
     /// [`FRONT_NEAR`], µm.
     pub align_um: u32,
+    /// Axle to the next cell edge when the front sensor first reports
+    /// [`FRONT_EDGE`], µm.
+    pub edge_at_front_um: u32,
+    /// Axle to the next cell edge when a side sensor (U1, U5) stops seeing
+    /// a wall (the far face of a post), µm.
+    pub edge_at_wall_end_um: u32,
+    /// Axle to the next cell edge when a side sensor starts seeing a wall
+    /// (the near face of a post), µm.
+    pub edge_at_wall_start_um: u32,
     /// Fewest left-motor steps between two posture corrections.
     pub posture_gap: u16,
     /// Time kept in hand to start a fast run (the run, the way home and a
@@ -195,9 +207,11 @@ pub struct Firmware<'t> {
     fast_table: bool,
     place: Place,
     levels: [u8; SENSORS],
+    previous: [u8; SENSORS],
     decide_now: bool,
     next_move: Option<Move>,
     since_skip: u16,
+    half_steps_owed: u8,
     aligned: bool,
     residual_nm: i64,
     facing_out: bool,
@@ -267,9 +281,11 @@ impl<'t> Firmware<'t> {
             fast_table: false,
             place: Place::Centre,
             levels: [0; SENSORS],
+            previous: [0; SENSORS],
             decide_now: false,
             next_move: None,
             since_skip: u16::MAX,
+            half_steps_owed: 0,
             aligned: false,
             residual_nm: 0,
             facing_out: false,
@@ -314,8 +330,9 @@ impl<'t> Firmware<'t> {
 
     /// The IR sample interrupt: the five receivers' codes (table 4.2).
     pub fn on_sensors(&mut self, levels: [u8; SENSORS]) {
-        self.levels = levels;
+        self.previous = core::mem::replace(&mut self.levels, levels);
         self.align_on_front_wall();
+        self.align_on_wall_edges();
         self.correct_posture();
     }
 
@@ -332,7 +349,11 @@ impl<'t> Firmware<'t> {
         let remaining = self.drives[m].remaining();
         if let Some(seg) = &mut self.current[m] {
             // The wheel with the longer leg times the decision.
-            let reference = if seg.legs[0].steps >= seg.legs[1].steps { 0 } else { 1 };
+            let reference = if seg.legs[0].steps >= seg.legs[1].steps {
+                0
+            } else {
+                1
+            };
             if seg.decide && m == reference && remaining <= LOOKAHEAD {
                 seg.decide = false;
                 self.decide_now = true;
@@ -361,6 +382,7 @@ impl<'t> Firmware<'t> {
                 // At rest in the start cell, facing in: turn to face out.
                 self.state = RunState::Homing;
                 self.queue_pivot(Rel::Back);
+                self.brain.turn_in_place(Rel::Back);
                 self.facing_out = true;
                 self.kick(hw);
             }
@@ -410,6 +432,7 @@ impl<'t> Firmware<'t> {
                         self.queue_stop();
                         if self.brain.position() == self.brain.start() {
                             self.queue_pivot(Rel::Back);
+                            self.brain.turn_in_place(Rel::Back);
                             self.facing_out = true;
                         }
                     }
@@ -590,12 +613,17 @@ impl<'t> Firmware<'t> {
                 end: speed,
             },
         };
+        // The inner wheel's speed ramps over a fifth of its steps at each
+        // end; the scale in between makes both wheels finish together:
+        // 2·Σ(1 + (S−1)k/r) + (n − 2r)·S = N gives S = (N − r + 1)/(n − r + 1).
+        let ramp = (inner / 5).max(1);
         let inner_leg = Leg {
             steps: inner,
             forward: true,
             profile: Profile::Scaled {
-                num: outer as u16,
-                den: inner as u16,
+                num: (outer - ramp + 1) as u16,
+                den: (inner - ramp + 1) as u16,
+                ramp: ramp as u16,
             },
         };
         let legs = if turn == Rel::Left {
@@ -698,7 +726,7 @@ impl<'t> Firmware<'t> {
     /// with one side wall that side's sensor alone says "too far". One
     /// motor's timer then skips one step.
     fn correct_posture(&mut self) {
-        if self.since_skip < self.cfg.posture_gap || !self.both(|s| s.straight && !s.align) {
+        if !self.both(|s| s.straight && !s.align) {
             return;
         }
         let [l, dl, f, dr, r] = self.levels;
@@ -707,13 +735,74 @@ impl<'t> Firmware<'t> {
         let close_r = diagonals && dr & DIAG_CLOSE != 0;
         let steer_right = close_l || (r == SIDE_FAR && l != SIDE_FAR);
         let steer_left = close_r || (l == SIDE_FAR && r != SIDE_FAR);
+        if self.since_skip < self.cfg.posture_gap {
+            return;
+        }
         let motor = match (steer_left, steer_right) {
             (true, false) => Motor::Left,
             (false, true) => Motor::Right,
             _ => return,
         };
-        if self.drives[motor as usize].skip_next() {
+        let m = motor as usize;
+        // Faster than the search, a skipped step would jolt the rotor out
+        // of step: lag one step over several intervals instead.
+        let fast =
+            self.drives[m].counts_now(self.table()) < self.cfg.timer_hz / self.cfg.search_speed;
+        if fast {
+            if self.drives[m].lag_one_step() {
+                self.since_skip = 0;
+            }
+        } else if self.drives[m].skip_next() {
             self.since_skip = 0;
+            // A skip shortens the centre's travel by half a step: every
+            // second one, both legs get a step more.
+            self.half_steps_owed += 1;
+            if self.half_steps_owed == 2 {
+                self.half_steps_owed = 0;
+                for d in &mut self.drives {
+                    d.set_remaining(d.remaining() + 1);
+                }
+            }
+        }
+    }
+
+    /// On a straight, a side sensor that starts or stops seeing a wall is
+    /// at a post's face, and a front sensor that first reports
+    /// [`FRONT_EDGE`] is a known distance from the wall: the distance to
+    /// the next cell edge is then known, and the legs' remaining steps are
+    /// set to it (within 15 mm).
+    fn align_on_wall_edges(&mut self) {
+        if !self.both(|s| s.straight) {
+            return;
+        }
+        let seen = |codes: &[u8; SENSORS], i: usize| codes[i] != SIDE_NONE;
+        let mut edge_um = None;
+        for i in [0, 4] {
+            match (seen(&self.previous, i), seen(&self.levels, i)) {
+                (true, false) => edge_um = Some(self.cfg.edge_at_wall_end_um),
+                (false, true) => edge_um = Some(self.cfg.edge_at_wall_start_um),
+                _ => {}
+            }
+        }
+        if self.levels[2] & FRONT_EDGE != 0 && self.previous[2] & FRONT_EDGE == 0 {
+            edge_um = Some(self.cfg.edge_at_front_um);
+        }
+        let Some(edge_um) = edge_um else { return };
+        let step = self.cfg.step_nm as i64;
+        let cell_nm = self.cfg.cell_mm as i64 * 1_000_000;
+        let left_nm = self.drives[0].remaining() as i64 * step;
+        let to_edge = match left_nm % cell_nm {
+            0 => cell_nm,
+            r => r,
+        };
+        let error = edge_um as i64 * 1000 - to_edge;
+        if error.abs() > 15_000_000 || left_nm + error < 0 {
+            return;
+        }
+        let shift = (error + error.signum() * step / 2) / step;
+        for d in &mut self.drives {
+            let r = d.remaining() as i64 + shift;
+            d.set_remaining(r.max(1) as u32);
         }
     }
 
@@ -751,6 +840,9 @@ mod tests {
         fast_turn_speed: 600,
         pivot_speed: 300,
         align_um: 26_000,
+        edge_at_front_um: 16_000,
+        edge_at_wall_end_um: 39_000,
+        edge_at_wall_start_um: 51_000,
         posture_gap: 12,
         reserve_ms: 60_000,
         fast_runs: 1,

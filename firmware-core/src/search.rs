@@ -360,6 +360,11 @@ impl Brain {
         self.advance(mv)
     }
 
+    /// The mouse turned in place by `rel` (at rest in a cell).
+    pub fn turn_in_place(&mut self, rel: Rel) {
+        self.heading = self.heading.turn(rel);
+    }
+
     /// Plans the way back to the start over known-open sides, fewest cells
     /// (between fast runs). Returns its length; None when no known path
     /// leads there.

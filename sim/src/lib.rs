@@ -5,13 +5,31 @@
 //! - [`generate`]: the project's own legal mazes from a seed.
 //! - [`grid`]: the grid twin (the firmware brain on a discrete maze).
 //! - [`compare`]: algorithms over many mazes, with summaries.
+//! - [`robot`], [`scene`]: the RON robot and scene files ([`ron_file`] reads them).
+//! - [`world`]: the rapier2d maze and body; [`tyre`]: friction impulses;
+//!   [`stepper`]: rotors following step pulses; [`mouse`]: all three together;
+//!   [`ir`]: the IR sensors as parry ray casts.
+//! - [`twin`]: the physics twin (event clock, firmware, judge).
+//! - [`checks`]: physics validation against first principles.
+//! - [`bench`]: the real-time benchmark.
 #![warn(missing_docs)]
 
+pub mod bench;
+pub mod checks;
 pub mod compare;
 pub mod generate;
 pub mod grid;
+pub mod ir;
 pub mod mazefile;
+pub mod mouse;
+pub mod robot;
+pub mod ron_file;
+pub mod scene;
+pub mod stepper;
+pub mod twin;
+pub mod tyre;
 pub mod validate;
+pub mod world;
 
 use firmware_core::MotionLimits;
 

@@ -12,7 +12,8 @@ use indicatif::{ProgressBar, ProgressStyle};
 use mousetwin::compare::{self, Summary};
 use mousetwin::grid::{self, GridReport};
 use mousetwin::mazefile::{self, Format, MazeFile};
-use mousetwin::{GRID_LIMITS, generate, validate};
+use mousetwin::robot::Robot;
+use mousetwin::{GRID_LIMITS, checks, generate, scene, twin, validate};
 
 /// The project's default maze, made by `mousetwin maze generate --seed 2013`.
 const DEFAULT_MAZE: &str = include_str!("../../scenes/mazes/twin-2013.txt");
@@ -50,6 +51,29 @@ enum Command {
         /// Output format.
         #[arg(long, default_value = "table")]
         format: OutputFormat,
+    },
+    /// The whole competition in the physics twin: search run, fast runs.
+    Run {
+        /// Scene file (default: the built-in scenes/default.ron).
+        scene: Option<PathBuf>,
+        /// Run without a viewer (the default until a viewer is asked for).
+        #[arg(long)]
+        headless: bool,
+        /// Drive this maze file instead of the scene's.
+        #[arg(long)]
+        maze: Option<PathBuf>,
+        /// Print the report as JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Check a robot's physics against first principles (turn radius,
+    /// lateral and longitudinal slip, lost steps).
+    Validate {
+        /// Robot file (default: the built-in thesis-stepper robot).
+        robot: Option<PathBuf>,
+        /// Print the results as JSON.
+        #[arg(long)]
+        json: bool,
     },
     /// Generate, validate and convert maze files.
     Maze {
@@ -118,6 +142,23 @@ enum BenchCommand {
         #[arg(long, default_value_t = 5)]
         repeat: usize,
     },
+    /// Real-time factor: the closed loop against bare rapier stepping with
+    /// the same colliders and ray casts, in one run.
+    Realtime {
+        /// Scene file (default: the built-in scene).
+        scene: Option<PathBuf>,
+    },
+    /// The physics twin over many mazes with a scene's robot: the share
+    /// completed cleanly (solved, fast run on the plan, no contact, no lost
+    /// step), in parallel.
+    Twin {
+        /// Maze files or folders.
+        #[arg(required = true)]
+        paths: Vec<PathBuf>,
+        /// Scene whose robot and settings to use (default: built-in).
+        #[arg(long)]
+        scene: Option<PathBuf>,
+    },
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -174,6 +215,19 @@ fn run(cli: Cli) -> Result<ExitCode> {
             compare_cmd(&paths, &algorithms, format)
         }
         Command::Maze { command } => maze_cmd(command),
+        Command::Run {
+            scene,
+            headless: _,
+            maze,
+            json,
+        } => run_cmd(&load_scene(scene.as_deref(), maze.as_deref())?, json),
+        Command::Validate { robot, json } => validate_cmd(robot.as_deref(), json),
+        Command::Bench {
+            command: BenchCommand::Realtime { scene },
+        } => bench_realtime(&load_scene(scene.as_deref(), None)?),
+        Command::Bench {
+            command: BenchCommand::Twin { paths, scene },
+        } => bench_twin(&paths, &load_scene(scene.as_deref(), None)?),
         Command::Bench {
             command:
                 BenchCommand::Search {
@@ -481,6 +535,221 @@ fn bench_search(paths: &[PathBuf], algorithm: Strategy, repeat: usize) -> Result
     println!(
         "kerikun11 MazeLib reference: 24 ms per search on this machine; ratio MazeLib / mousetwin = {:.1}x",
         24.0 / s.median
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+fn load_scene(path: Option<&Path>, maze: Option<&Path>) -> Result<scene::Loaded> {
+    let mut loaded = match path {
+        Some(p) => scene::load(p)?,
+        None => scene::builtin(),
+    };
+    if let Some(m) = maze {
+        loaded.maze = mazefile::read(m)?;
+    }
+    Ok(loaded)
+}
+
+fn run_cmd(loaded: &scene::Loaded, json: bool) -> Result<ExitCode> {
+    let r = twin::run(loaded)?;
+    if json {
+        println!("{}", serde_json::to_string_pretty(&r)?);
+    } else {
+        print_twin(&r);
+    }
+    Ok(if r.ok() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
+    })
+}
+
+fn print_twin(r: &twin::TwinReport) {
+    println!(
+        "maze: {}  robot: {}  algorithm: {}  seed: {}",
+        r.maze, r.robot, r.algorithm, r.seed
+    );
+    println!(
+        "{:<7} {:>8} {:>8} {:>6} {:>6} {:>8} {:>9} {:>5} {:>10} {:>9}",
+        "run",
+        "start s",
+        "time s",
+        "cells",
+        "turns",
+        "score s",
+        "contacts",
+        "lost",
+        "slip m/s",
+        "lat/μg"
+    );
+    for run in &r.runs {
+        println!(
+            "{:<7} {:>8.2} {:>8.2} {:>6} {:>6} {:>8.2} {:>9} {:>5} {:>10.4} {:>9.3}",
+            run.kind,
+            run.start_s,
+            run.time_s,
+            run.cells,
+            run.turns,
+            run.score_s,
+            run.contacts,
+            run.lost_steps,
+            run.peak_slip_m_s,
+            run.peak_lateral_mu_g
+        );
+    }
+    println!(
+        "maze time {:.2} s; search outcome: {}; best score {}",
+        r.maze_time_s,
+        r.outcome.unwrap_or("unfinished"),
+        r.best_score_s.map_or("-".into(), |s| format!("{s:.2} s"))
+    );
+    println!(
+        "whole competition: {} wall contacts, {} lost steps, peak slip {:.4} m/s, peak lateral {:.3} μ·g, fast run on the planned path: {}",
+        r.contacts,
+        r.lost_steps,
+        r.peak_slip_m_s,
+        r.peak_lateral_mu_g,
+        match r.fast_path_followed {
+            Some(true) => "yes",
+            Some(false) => "NO",
+            None => "-",
+        }
+    );
+    match &r.failure {
+        None => println!("result: ok"),
+        Some(f) => println!("result: FAILED: {f}"),
+    }
+}
+
+fn validate_cmd(path: Option<&Path>, json: bool) -> Result<ExitCode> {
+    let robot = match path {
+        Some(p) => Robot::read(p)?,
+        None => scene::builtin().robot,
+    };
+    let v = checks::validate(&robot);
+    let failures = v.failures();
+    if json {
+        println!("{}", serde_json::to_string_pretty(&v)?);
+    } else {
+        println!("robot: {}", robot.name);
+        println!(
+            "1. turn radius (axle midpoint), kinematic R = (b/2)(vR+vL)/(vR-vL), b = {} mm",
+            robot.track_mm
+        );
+        println!(
+            "   {:>14} {:>12} {:>10} {:>8} {:>8} {:>12}",
+            "wheels cm/s", "kinematic m", "twin m", "diff", "v²/R/μg", "thesis m"
+        );
+        for c in &v.circles {
+            println!(
+                "   {:>14} {:>12.4} {:>10.4} {:>+7.2}% {:>8.3} {:>12}",
+                format!(
+                    "({:.0}, {:.0})",
+                    c.wheels_m_s.0 * 100.0,
+                    c.wheels_m_s.1 * 100.0
+                ),
+                c.kinematic_m,
+                c.twin_m,
+                c.error * 100.0,
+                c.lateral_mu_g,
+                c.thesis_m.map_or("-".into(), |r| format!("{r:.3}"))
+            );
+        }
+        println!(
+            "2. lateral slip on a {:.2} m circle began at {:.3} μ·g (tyre model: {:.3}, the wheels' share of the weight)",
+            v.lateral.radius_m, v.lateral.onset_mu_g, v.lateral.predicted_mu_g
+        );
+        for l in &v.launches {
+            println!(
+                "3. launch at {:.2} μ·g: body {:.3} μ·g, tyres slid {:.1} mm (longest slide {:.0} ms): {}",
+                l.commanded_mu_g,
+                l.body_mu_g,
+                l.slid_m * 1000.0,
+                l.longest_slide_s * 1000.0,
+                if l.slipped { "wheels spin" } else { "no slip" }
+            );
+        }
+        for s in &v.step_trains {
+            println!("4. {}: {} steps lost", s.name, s.lost_steps);
+        }
+        for f in &failures {
+            println!("FAILED: {f}");
+        }
+        if failures.is_empty() {
+            println!("result: ok");
+        }
+    }
+    Ok(if failures.is_empty() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
+    })
+}
+
+fn bench_realtime(loaded: &scene::Loaded) -> Result<ExitCode> {
+    let r = mousetwin::bench::realtime(loaded)?;
+    println!(
+        "simulated {:.1} s: closed loop {:.3} s host ({:.0}× real time), bare rapier + rays {:.3} s ({:.0}× real time); closed loop costs {:.2}× bare rapier",
+        r.simulated_s,
+        r.closed_loop_s,
+        r.closed_factor(),
+        r.bare_s,
+        r.bare_factor(),
+        r.overhead()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+fn bench_twin(paths: &[PathBuf], base: &scene::Loaded) -> Result<ExitCode> {
+    use rayon::prelude::*;
+    let (files, _) = read_mazes(paths)?;
+    let solvable: Vec<_> = files
+        .into_iter()
+        .filter(|f| grid::true_shortest(f).is_some())
+        .collect();
+    let bar = progress(solvable.len());
+    let t0 = Instant::now();
+    let results: Vec<(String, Result<twin::TwinReport, String>)> = solvable
+        .par_iter()
+        .map(|file| {
+            let mut loaded = base.clone();
+            loaded.maze = file.clone();
+            let r = twin::run(&loaded).map_err(|e| e.to_string());
+            bar.inc(1);
+            (file.name.clone(), r)
+        })
+        .collect();
+    bar.finish_and_clear();
+    let wall = t0.elapsed().as_secs_f64();
+    let mut clean = 0;
+    let mut simulated = 0.0;
+    for (name, r) in &results {
+        match r {
+            Ok(r) if r.ok() && r.contacts == 0 && r.lost_steps == 0 => {
+                clean += 1;
+                simulated += r.maze_time_s;
+            }
+            Ok(r) => {
+                simulated += r.maze_time_s;
+                println!(
+                    "{name}: {} (contacts {}, lost steps {}, map errors {})",
+                    r.failure.as_deref().unwrap_or("ok"),
+                    r.contacts,
+                    r.lost_steps,
+                    r.map_errors
+                );
+            }
+            Err(e) => println!("{name}: {e}"),
+        }
+    }
+    println!(
+        "{clean} of {} solvable mazes completed cleanly ({:.1} %); {:.0} s simulated in {:.1} s host ({:.0}× real time on {} threads)",
+        results.len(),
+        100.0 * clean as f64 / results.len().max(1) as f64,
+        simulated,
+        wall,
+        simulated / wall,
+        rayon::current_num_threads()
     );
     Ok(ExitCode::SUCCESS)
 }

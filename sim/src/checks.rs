@@ -1,0 +1,418 @@
+//! Physics validation (`mousetwin validate`): the twin against first
+//! principles, on an open floor, with step trains from a bench generator in
+//! place of the firmware.
+//!
+//! 1. Turn radius: steady circles; the radius of the axle midpoint's path
+//!    against the kinematic `R = (b/2)(v_R + v_L)/(v_R − v_L)`, within 2 %
+//!    while `v²/R < 0.5·μ·g`; printed beside thesis table 4.4.
+//! 2. Lateral slip: on a circle of fixed kinematic radius, speeding up
+//!    slowly, sliding begins near `v²/R = μ·g`.
+//! 3. Longitudinal slip: an acceleration below μ·g moves the body with the
+//!    wheels; one above it spins them.
+//! 4. Lost steps: a step train accelerating beyond the motor's torque loses
+//!    steps; the firmware's own tables lose none.
+
+use firmware_core::{AccelTable, Motor};
+use serde::Serialize;
+
+use crate::mouse::{Mouse, StepSample};
+use crate::robot::{G, Robot};
+use crate::world::Pose;
+
+/// Physics rate of the checks, steps/s (the scenes' default).
+const PHYSICS_HZ: f64 = 1000.0;
+
+/// Launches up to this share of μ·g must hold: the wheels' share of the
+/// weight (0.95) less the full-step torque ripple, which makes the tyres
+/// slide now and then from about 0.7 μ·g (see docs/physics.md).
+const HOLDS_MU_G: f64 = 0.6;
+
+/// A tyre sliding this long without a break (s) has lost its grip. Shorter
+/// slides are the full-step jerk: each step from rest snaps the light rotor
+/// ahead of the heavy body for a few milliseconds.
+const SLIDING_S: f64 = 0.02;
+
+/// Pulse times of one motor, s (ascending), forward steps.
+type Train = Box<dyn Iterator<Item = f64>>;
+
+/// Pulses at constant acceleration `beta` (steps/s²) from rest up to
+/// `rate` (steps/s), then at that rate, starting at `t0`.
+fn ramp(beta: f64, rate: f64, t0: f64) -> Train {
+    if rate <= 0.0 {
+        return Box::new(std::iter::empty());
+    }
+    let n_ramp = (rate * rate / (2.0 * beta)).floor() as u64;
+    let t_ramp = (2.0 * n_ramp as f64 / beta).sqrt();
+    Box::new((1..).map(move |n: u64| {
+        if n <= n_ramp {
+            t0 + (2.0 * n as f64 / beta).sqrt()
+        } else {
+            t0 + t_ramp + (n - n_ramp) as f64 / rate
+        }
+    }))
+}
+
+/// The firmware's ramp: table counts up to index `top`, `hold` steps
+/// there, and down to rest, at timer clock `f`.
+fn table_train(table: &AccelTable, f: f64, top: u16, hold: u32) -> Train {
+    let up = (0..top).map(|n| table.count(n));
+    let cruise = std::iter::repeat_n(table.count(top), hold as usize);
+    let down = (0..top).rev().map(|n| table.count(n));
+    let mut t = 0.0;
+    let counts: Vec<u32> = up.chain(cruise).chain(down).collect();
+    Box::new(counts.into_iter().map(move |c| {
+        t += c as f64 / f;
+        t
+    }))
+}
+
+/// The mouse on an open floor driven by two step trains.
+struct Rig {
+    mouse: Mouse,
+    trains: [std::iter::Peekable<Train>; 2],
+    dt: f64,
+    t: f64,
+}
+
+impl Rig {
+    fn new(robot: &Robot, left: Train, right: Train) -> Rig {
+        let dt = 1.0 / PHYSICS_HZ;
+        let pose = Pose {
+            x: 0.0,
+            y: 0.0,
+            heading: 0.0,
+        };
+        Rig {
+            mouse: Mouse::new(None, robot, pose, dt),
+            trains: [left.peekable(), right.peekable()],
+            dt,
+            t: 0.0,
+        }
+    }
+
+    /// One physics step with every pulse due in it.
+    fn step(&mut self) -> StepSample {
+        let end = self.t + self.dt;
+        loop {
+            let next = [0, 1]
+                .into_iter()
+                .filter_map(|m| self.trains[m].peek().map(|&t| (t, m)))
+                .filter(|&(t, _)| t <= end)
+                .min_by(|a, b| a.0.total_cmp(&b.0));
+            let Some((t, m)) = next else { break };
+            self.mouse.advance_rotors(t);
+            self.trains[m].next();
+            self.mouse
+                .pulse(if m == 0 { Motor::Left } else { Motor::Right }, true);
+        }
+        self.mouse.advance_rotors(end);
+        self.t = end;
+        self.mouse.step()
+    }
+}
+
+/// One steady circle.
+#[derive(Clone, Debug, Serialize)]
+pub struct CircleRow {
+    /// Left and right wheel speeds, m/s.
+    pub wheels_m_s: (f64, f64),
+    /// Kinematic radius of the axle midpoint's path, m.
+    pub kinematic_m: f64,
+    /// The twin's radius, m.
+    pub twin_m: f64,
+    /// Relative difference.
+    pub error: f64,
+    /// v²/R over μ·g.
+    pub lateral_mu_g: f64,
+    /// The thesis' measured radius for this wheel-speed pair (table 4.4), m.
+    pub thesis_m: Option<f64>,
+}
+
+/// Table 4.4's wheel speeds (m/s) and measured radii (m).
+pub const TABLE_4_4: [((f64, f64), f64); 3] = [
+    ((0.0, 0.05), 0.256),
+    ((0.05, 0.10), 0.468),
+    ((0.10, 0.15), 0.614),
+];
+
+/// Wheel-speed pairs (m/s) of the radius check beyond table 4.4.
+pub const CIRCLES: [(f64, f64); 5] = [(0.2, 0.3), (0.3, 0.9), (0.5, 0.7), (0.8, 1.0), (1.0, 1.1)];
+
+/// Drives a steady circle and measures its radius.
+pub fn circle(robot: &Robot, (vl, vr): (f64, f64)) -> CircleRow {
+    let step = robot.step_m();
+    // Both wheels reach speed at the same time: accelerations ∝ speeds,
+    // the faster at 1 m/s².
+    let beta = |v: f64| (v / vl.max(vr)) * 1.0 / step;
+    let train = |v: f64| {
+        if v > 0.0 {
+            ramp(beta(v), v / step, 0.0)
+        } else {
+            Box::new(std::iter::empty()) as Train
+        }
+    };
+    let mut rig = Rig::new(robot, train(vl), train(vr));
+    let settle = vl.max(vr) / 1.0 + 0.5;
+    while rig.t < settle {
+        rig.step();
+    }
+    let b = robot.track_mm / 1000.0;
+    let kinematic = b / 2.0 * (vr + vl) / (vr - vl);
+    let omega = (vr - vl) / b;
+    // About 300° of circle, at most 6 s.
+    let span = (5.2 / omega).min(6.0);
+    let (mut length, mut turned) = (0.0, 0.0);
+    let mut prev = rig.mouse.world.pose();
+    let mut lateral = 0.0;
+    let mut n = 0.0;
+    while rig.t < settle + span {
+        let s = rig.step();
+        let p = rig.mouse.world.pose();
+        length += ((p.x - prev.x).powi(2) + (p.y - prev.y).powi(2)).sqrt();
+        turned += angle_diff(p.heading, prev.heading);
+        lateral += s.lateral;
+        n += 1.0;
+        prev = p;
+    }
+    let twin = length / turned.abs();
+    CircleRow {
+        wheels_m_s: (vl, vr),
+        kinematic_m: kinematic,
+        twin_m: twin,
+        error: twin / kinematic - 1.0,
+        lateral_mu_g: (lateral / n).abs() / (robot.tyre_mu * G),
+        thesis_m: TABLE_4_4
+            .iter()
+            .find(|(w, _)| *w == (vl, vr))
+            .map(|&(_, r)| r),
+    }
+}
+
+fn angle_diff(a: f64, b: f64) -> f64 {
+    let d = a - b;
+    d.sin().atan2(d.cos())
+}
+
+/// Where sliding began on a speeding-up circle.
+#[derive(Clone, Debug, Serialize)]
+pub struct SlipOnset {
+    /// Kinematic radius, m.
+    pub radius_m: f64,
+    /// Centripetal acceleration when the tyres began to slide, over μ·g.
+    pub onset_mu_g: f64,
+    /// What the tyre model predicts: the wheels' share of the weight.
+    pub predicted_mu_g: f64,
+}
+
+/// Speeds up on a circle of kinematic radius 0.3 m until the tyres slide.
+pub fn lateral_slip(robot: &Robot) -> SlipOnset {
+    let step = robot.step_m();
+    let (r, half_b) = (0.3, robot.track_mm / 2000.0);
+    let centre_accel = 0.15; // m/s², slow enough to be quasi-steady
+    let (kl, kr) = ((r - half_b) / r, (r + half_b) / r);
+    let top = 3.0; // m/s, beyond any grip
+    let mut rig = Rig::new(
+        robot,
+        ramp(centre_accel * kl / step, top * kl / step, 0.0),
+        ramp(centre_accel * kr / step, top * kr / step, 0.0),
+    );
+    let mu_g = robot.tyre_mu * G;
+    let mut onset = f64::NAN;
+    let mut sliding_for = 0.0;
+    let mut window = std::collections::VecDeque::new();
+    while rig.t < top / centre_accel {
+        let s = rig.step();
+        window.push_back(s.lateral.abs());
+        if window.len() > 10 {
+            window.pop_front();
+        }
+        let sliding = s.slip[0].max(s.slip[1]) > robot.slip_threshold_m_s;
+        sliding_for = if sliding { sliding_for + rig.dt } else { 0.0 };
+        if sliding_for >= SLIDING_S {
+            onset = window.iter().sum::<f64>() / window.len() as f64 / mu_g;
+            break;
+        }
+    }
+    SlipOnset {
+        radius_m: r,
+        onset_mu_g: onset,
+        predicted_mu_g: robot.wheel_load_share,
+    }
+}
+
+/// A straight launch at a commanded acceleration.
+#[derive(Clone, Debug, Serialize)]
+pub struct Launch {
+    /// Commanded acceleration over μ·g.
+    pub commanded_mu_g: f64,
+    /// Largest tyre slip speed, m/s.
+    pub peak_slip_m_s: f64,
+    /// Distance the tyres slid (mean of the two), m.
+    pub slid_m: f64,
+    /// Longest unbroken slide, s.
+    pub longest_slide_s: f64,
+    /// Body acceleration reached (mean over the launch) over μ·g.
+    pub body_mu_g: f64,
+    /// Whether the wheels slid.
+    pub slipped: bool,
+}
+
+/// Launches straight at `mu_g` times μ·g for 0.15 s.
+pub fn launch(robot: &Robot, mu_g: f64) -> Launch {
+    let step = robot.step_m();
+    let a = mu_g * robot.tyre_mu * G;
+    let beta = a / step;
+    let mut rig = Rig::new(robot, ramp(beta, 1e9, 0.0), ramp(beta, 1e9, 0.0));
+    let (mut peak, mut slid): (f64, f64) = (0.0, 0.0);
+    let (mut run, mut longest): (f64, f64) = (0.0, 0.0);
+    while rig.t < 0.15 {
+        let s = rig.step();
+        peak = peak.max(s.slip[0].max(s.slip[1]));
+        slid += (s.slid[0] + s.slid[1]) / 2.0;
+        run = if s.slip[0].max(s.slip[1]) > robot.slip_threshold_m_s {
+            run + rig.dt
+        } else {
+            0.0
+        };
+        longest = longest.max(run);
+    }
+    let ((vx, vy), _) = rig.mouse.world.velocity();
+    Launch {
+        commanded_mu_g: mu_g,
+        peak_slip_m_s: peak,
+        slid_m: slid,
+        longest_slide_s: longest,
+        body_mu_g: (vx * vx + vy * vy).sqrt() / rig.t / (robot.tyre_mu * G),
+        slipped: longest >= SLIDING_S,
+    }
+}
+
+/// Steps lost by one step train.
+#[derive(Clone, Debug, Serialize)]
+pub struct StepTrain {
+    /// What was commanded.
+    pub name: String,
+    /// Steps lost by the two motors.
+    pub lost_steps: u64,
+}
+
+/// A ramp at `beta` steps/s² up to `rate` steps/s, held to 0.5 s.
+pub fn overdrive(robot: &Robot, beta: f64, rate: f64) -> StepTrain {
+    let mut rig = Rig::new(robot, ramp(beta, rate, 0.0), ramp(beta, rate, 0.0));
+    let end = rate / beta + 0.3;
+    while rig.t < end {
+        rig.step();
+    }
+    StepTrain {
+        name: format!("ramp {beta:.0} steps/s² to {rate:.0} steps/s"),
+        lost_steps: rig.mouse.lost_steps(),
+    }
+}
+
+/// The firmware's search and fast-run ramps (its own tables): up, ten
+/// cells at speed, down.
+pub fn firmware_ramps(robot: &Robot) -> Vec<StepTrain> {
+    let cfg = robot.firmware_config(180, 12.0, 1, 900.0);
+    let f = cfg.timer_hz as f64;
+    let tables = firmware_core::Tables::new(&cfg);
+    let cell_steps = (0.18 / robot.step_m()) as u32;
+    [
+        ("search", &tables.search, cfg.search_speed),
+        ("fast run", &tables.fast, cfg.fast_top_speed),
+    ]
+    .into_iter()
+    .map(|(name, table, speed)| {
+        let top = table.index_for(cfg.timer_hz, speed);
+        let train = || table_train(table, f, top, 10 * cell_steps);
+        let mut rig = Rig::new(robot, train(), train());
+        let total: f64 = (0..top)
+            .map(|n| 2.0 * table.count(n) as f64 / f)
+            .sum::<f64>()
+            + 10.0 * cell_steps as f64 * table.count(top) as f64 / f;
+        while rig.t < total + 0.2 {
+            rig.step();
+        }
+        StepTrain {
+            name: format!("firmware {name} table to {speed} steps/s"),
+            lost_steps: rig.mouse.lost_steps(),
+        }
+    })
+    .collect()
+}
+
+/// All four checks' results.
+#[derive(Clone, Debug, Serialize)]
+pub struct Validation {
+    /// Steady circles: table 4.4's and faster.
+    pub circles: Vec<CircleRow>,
+    /// Lateral slip onset.
+    pub lateral: SlipOnset,
+    /// Launches below and above μ·g.
+    pub launches: Vec<Launch>,
+    /// Step trains beyond the motor and the firmware's own.
+    pub step_trains: Vec<StepTrain>,
+}
+
+impl Validation {
+    /// The checks that failed, each with why.
+    pub fn failures(&self) -> Vec<String> {
+        let mut out = Vec::new();
+        for c in &self.circles {
+            if c.lateral_mu_g < 0.5 && c.error.abs() > 0.02 {
+                out.push(format!(
+                    "turn radius at wheels {:?} m/s: {:.4} m against {:.4} m kinematic ({:+.1} %)",
+                    c.wheels_m_s,
+                    c.twin_m,
+                    c.kinematic_m,
+                    c.error * 100.0
+                ));
+            }
+        }
+        if !((self.lateral.onset_mu_g - 1.0).abs() <= 0.1) {
+            out.push(format!(
+                "lateral slip began at {:.3} μ·g, not within 10 % of μ·g",
+                self.lateral.onset_mu_g
+            ));
+        }
+        for l in &self.launches {
+            let must_hold = l.commanded_mu_g <= HOLDS_MU_G;
+            let must_spin = l.commanded_mu_g > 1.0;
+            if (must_hold && l.slipped) || (must_spin && !l.slipped) {
+                out.push(format!(
+                    "launch at {:.2} μ·g: wheels {} (peak slip {:.4} m/s)",
+                    l.commanded_mu_g,
+                    if l.slipped { "slipped" } else { "held" },
+                    l.peak_slip_m_s
+                ));
+            }
+        }
+        for (i, s) in self.step_trains.iter().enumerate() {
+            let should_lose = i == 0;
+            if (s.lost_steps > 0) != should_lose {
+                out.push(format!("{}: {} steps lost", s.name, s.lost_steps));
+            }
+        }
+        out
+    }
+}
+
+/// Runs every check on a robot.
+pub fn validate(robot: &Robot) -> Validation {
+    let circles = TABLE_4_4
+        .iter()
+        .map(|&(w, _)| w)
+        .chain(CIRCLES)
+        .map(|w| circle(robot, w))
+        .collect();
+    let mut step_trains = vec![overdrive(robot, 20_000.0, 3000.0)];
+    step_trains.extend(firmware_ramps(robot));
+    Validation {
+        circles,
+        lateral: lateral_slip(robot),
+        launches: [0.5, 0.6, 0.7, 0.8, 0.9, 1.3]
+            .iter()
+            .map(|&g| launch(robot, g))
+            .collect(),
+        step_trains,
+    }
+}

@@ -1,0 +1,83 @@
+//! The five IR sensors: a parry ray cast per emitter against the walls and
+//! posts, a noisy judged distance (thesis table 4.1), and the receiver code
+//! the firmware reads (table 4.2).
+
+use rand::Rng;
+use rand_distr::{Distribution, Normal};
+
+use crate::robot::Ir;
+use crate::world::{Pose, World};
+
+/// One sensor's geometry and receiver settings, SI units.
+#[derive(Clone, Debug)]
+struct Emitter {
+    at: (f64, f64),
+    angle: f64,
+    range: f64,
+    thresholds: Vec<f64>,
+}
+
+/// One sensor's reading.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Reading {
+    /// Emitter position, world frame, m.
+    pub from: (f64, f64),
+    /// Beam direction, world frame, rad.
+    pub angle: f64,
+    /// True distance to the wall hit within range, m.
+    pub hit: Option<f64>,
+    /// The receiver code.
+    pub code: u8,
+}
+
+/// The sensor set of a robot.
+#[derive(Clone, Debug)]
+pub struct IrSensors {
+    emitters: Vec<Emitter>,
+    noise: Normal<f64>,
+}
+
+impl IrSensors {
+    /// The sensors of a robot file (checked: five, noise ≥ 0).
+    pub fn new(ir: &Ir) -> IrSensors {
+        IrSensors {
+            emitters: ir
+                .sensors
+                .iter()
+                .map(|s| Emitter {
+                    at: (s.at_mm.0 / 1000.0, s.at_mm.1 / 1000.0),
+                    angle: s.angle_deg.to_radians(),
+                    range: s.range_mm / 1000.0,
+                    thresholds: s.thresholds_mm.iter().map(|t| t / 1000.0).collect(),
+                })
+                .collect(),
+            noise: Normal::new(0.0, ir.noise_mm / 1000.0).expect("noise checked finite and ≥ 0"),
+        }
+    }
+
+    /// Samples all five sensors from `pose`.
+    pub fn sample(&self, world: &World, pose: Pose, rng: &mut impl Rng) -> [Reading; 5] {
+        let mut out = [Reading::default(); 5];
+        for (e, r) in self.emitters.iter().zip(&mut out) {
+            let from = pose.apply(e.at);
+            let angle = pose.heading + e.angle;
+            let hit = world.ray(from, angle, e.range);
+            let mut code = 0;
+            if let Some(d) = hit {
+                let judged = d + self.noise.sample(rng);
+                for (k, &t) in e.thresholds.iter().enumerate() {
+                    if judged <= t {
+                        code |= 1 << k;
+                    }
+                }
+            }
+            *r = Reading {
+                from,
+                angle,
+                hit,
+                code,
+            };
+        }
+        out
+    }
+}

@@ -1,0 +1,234 @@
+//! The physical mouse: the rapier body, two stepper-driven wheels with
+//! tyres, and the skids, advanced together.
+//!
+//! In each physics step the rotors are first integrated (in sub-steps, so
+//! that each step pulse lands at its exact time), then the tyre and skid
+//! impulses of [`crate::tyre`] are applied to the body and the wheels, then
+//! rapier moves the body (and resolves any wall contact). The body moves
+//! only through rapier.
+
+use firmware_core::Motor;
+use nalgebra::Vector2;
+
+use crate::mazefile::MazeFile;
+use crate::robot::Robot;
+use crate::stepper::{MotorModel, Rotor};
+use crate::tyre::{self, Brush, Contact, Motion};
+use crate::world::{Pose, World};
+
+/// Rotor sub-step, s: a tenth of the rotor's fastest natural period.
+const ROTOR_DT: f64 = 1e-4;
+
+/// What one physics step measured.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StepSample {
+    /// Largest slip speed of each sliding tyre (left, right) during the
+    /// step, m/s (0 while the tyre sticks).
+    pub slip: [f64; 2],
+    /// Distance each tyre slid during the step, m.
+    pub slid: [f64; 2],
+    /// Acceleration of the centre of mass across the heading, m/s².
+    pub lateral: f64,
+    /// Acceleration of the centre of mass along the heading, m/s².
+    pub longitudinal: f64,
+}
+
+/// The mouse in its world.
+pub struct Mouse {
+    /// The rapier world holding the body.
+    pub world: World,
+    motor: MotorModel,
+    rotors: [Rotor; 2],
+    wheel_r: f64,
+    half_track: f64,
+    inv_mass: f64,
+    inv_inertia: f64,
+    wheel_limit: f64,
+    skids: [((f64, f64), f64); 2],
+    dt: f64,
+    time: f64,
+    wheels: [Contact; 2],
+    skid_points: [Contact; 2],
+    brushes: [Brush; 2],
+    impulse: [Vector2<f64>; 4],
+    motion: Motion,
+    slip: [f64; 2],
+    slid: [f64; 2],
+}
+
+impl Mouse {
+    /// The mouse at rest at `pose` in `maze` (None: an open floor), with
+    /// physics steps of `dt` seconds.
+    pub fn new(maze: Option<&MazeFile>, robot: &Robot, pose: Pose, dt: f64) -> Mouse {
+        let n_skids = robot.skids_mm.len().clamp(1, 2) as f64;
+        let skid_load = robot.mass_kg * crate::robot::G * (1.0 - robot.wheel_load_share) / n_skids;
+        let skid = |i: usize| {
+            robot.skids_mm.get(i).map_or(((0.0, 0.0), 0.0), |&(x, y)| {
+                ((x / 1000.0, y / 1000.0), robot.skid_mu * skid_load)
+            })
+        };
+        let mut mouse = Mouse {
+            world: World::new(maze, robot, pose, dt),
+            motor: MotorModel::new(&robot.motor),
+            rotors: Default::default(),
+            wheel_r: robot.wheel_radius_mm / 1000.0,
+            half_track: robot.track_mm / 2000.0,
+            inv_mass: 1.0 / robot.mass_kg,
+            inv_inertia: 1.0 / robot.yaw_inertia_kg_m2,
+            wheel_limit: robot.tyre_mu * robot.wheel_load_n(),
+            skids: [skid(0), skid(1)],
+            dt,
+            time: 0.0,
+            wheels: [EMPTY; 2],
+            skid_points: [EMPTY; 2],
+            brushes: [Brush {
+                stiffness: robot.tyre_stiffness_n_m,
+                damping: robot.tyre_damping_n_s_m,
+                deflection: Vector2::zeros(),
+            }; 2],
+            impulse: [Vector2::zeros(); 4],
+            motion: Motion {
+                velocity: Vector2::zeros(),
+                yaw_rate: 0.0,
+            },
+            slip: [0.0; 2],
+            slid: [0.0; 2],
+        };
+        mouse.prepare();
+        mouse
+    }
+
+    /// Simulated time the drive has reached, s.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// A step pulse to `motor` now.
+    pub fn pulse(&mut self, motor: Motor, forward: bool) {
+        self.rotors[motor as usize].pulse(forward, self.time);
+    }
+
+    /// The rotors (left, right).
+    pub fn rotors(&self) -> &[Rotor; 2] {
+        &self.rotors
+    }
+
+    /// The motor model.
+    pub fn motor(&self) -> &MotorModel {
+        &self.motor
+    }
+
+    /// Steps lost by both motors so far.
+    pub fn lost_steps(&self) -> u64 {
+        self.rotors.iter().map(Rotor::lost_steps).sum()
+    }
+
+    /// The contacts at the current pose, friction impulses reset.
+    fn prepare(&mut self) {
+        let pose = self.world.pose();
+        let ((vx, vy), yaw_rate) = self.world.velocity();
+        self.motion = Motion {
+            velocity: Vector2::new(vx, vy),
+            yaw_rate,
+        };
+        let com = self.world.centre_of_mass();
+        let (s, c) = pose.heading.sin_cos();
+        let roll = Vector2::new(c, s);
+        let offset = |b: (f64, f64)| {
+            let (wx, wy) = pose.apply(b);
+            Vector2::new(wx - com.0, wy - com.1)
+        };
+        let wheel = |side: f64| Contact {
+            offset: offset((0.0, side * self.half_track)),
+            roll,
+            limit: self.wheel_limit,
+        };
+        let skid = |(at, limit): ((f64, f64), f64)| Contact {
+            offset: offset(at),
+            roll,
+            limit,
+        };
+        self.wheels = [wheel(1.0), wheel(-1.0)];
+        self.skid_points = [skid(self.skids[0]), skid(self.skids[1])];
+        self.impulse = [Vector2::zeros(); 4];
+        self.slip = [0.0; 2];
+        self.slid = [0.0; 2];
+    }
+
+    /// Integrates the rotors, with the tyres and skids acting on them and
+    /// on the body, up to time `t` (s).
+    pub fn advance_rotors(&mut self, t: f64) {
+        let (r, j) = (self.wheel_r, self.motor.inertia());
+        while self.time < t - 1e-12 {
+            let h = (t - self.time).min(ROTOR_DT);
+            let body = self.motion;
+            for w in 0..2 {
+                let rotor = &mut self.rotors[w];
+                rotor.accelerate(&self.motor, self.time, h);
+                let c = &self.wheels[w];
+                let f = tyre::tyre(c, &mut self.brushes[w], &body, rotor.speed * r, h);
+                // The floor's push on the body is the rim's drag.
+                rotor.speed -= r * c.roll.dot(&f.force) * h / j;
+                rotor.turn(&self.motor, h);
+                tyre::push(
+                    c,
+                    &mut self.motion,
+                    f.force,
+                    h,
+                    self.inv_mass,
+                    self.inv_inertia,
+                );
+                self.impulse[w] += f.force * h;
+                if f.sliding {
+                    self.slip[w] = self.slip[w].max(f.slip);
+                    self.slid[w] += f.slip * h;
+                }
+            }
+            for k in 0..2 {
+                let c = &self.skid_points[k];
+                let f = tyre::skid(c, &body);
+                tyre::push(c, &mut self.motion, f, h, self.inv_mass, self.inv_inertia);
+                self.impulse[2 + k] += f * h;
+            }
+            self.time += h;
+        }
+    }
+
+    /// One rapier step of `dt` with the friction impulses of the step; the
+    /// rotors must have been advanced to the end of the step.
+    pub fn step(&mut self) -> StepSample {
+        let ((vx, vy), _) = self.world.velocity();
+        let com = self.world.centre_of_mass();
+        let contacts = [
+            self.wheels[0],
+            self.wheels[1],
+            self.skid_points[0],
+            self.skid_points[1],
+        ];
+        for (contact, p) in contacts.iter().zip(self.impulse) {
+            if p.norm() > 0.0 {
+                let at = (com.0 + contact.offset.x, com.1 + contact.offset.y);
+                self.world.push((p.x, p.y), at);
+            }
+        }
+        self.world.step();
+        let heading = self.world.pose().heading;
+        let (s, c) = heading.sin_cos();
+        let ((nx, ny), _) = self.world.velocity();
+        let (ax, ay) = ((nx - vx) / self.dt, (ny - vy) / self.dt);
+        let sample = StepSample {
+            slip: self.slip,
+            slid: self.slid,
+            lateral: -s * ax + c * ay,
+            longitudinal: c * ax + s * ay,
+        };
+        self.prepare();
+        sample
+    }
+}
+
+const EMPTY: Contact = Contact {
+    offset: Vector2::new(0.0, 0.0),
+    roll: Vector2::new(1.0, 0.0),
+    limit: 0.0,
+};

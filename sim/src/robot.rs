@@ -1,0 +1,359 @@
+//! The robot description (`scenes/robots/*.ron`): body, tyres, steppers, IR
+//! sensors and the firmware's build constants, every value with its unit.
+//!
+//! Body frame: origin at the midpoint of the wheel axle, x forward, y to the
+//! left, millimetres and degrees unless a field's name says otherwise.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use crate::ron_file::{self, RonError};
+
+/// Standard gravity, m/s².
+pub const G: f64 = 9.806_65;
+
+/// A whole robot.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Robot {
+    /// Name for reports.
+    pub name: String,
+    /// Total mass, kg.
+    pub mass_kg: f64,
+    /// Moment of inertia about the vertical axis through the centre of
+    /// mass, kg·m².
+    pub yaw_inertia_kg_m2: f64,
+    /// Centre of mass ahead of the axle midpoint, mm.
+    pub com_ahead_mm: f64,
+    /// Chassis outline, a convex polygon in the body frame, mm.
+    pub outline_mm: Vec<(f64, f64)>,
+    /// Wheel radius, mm.
+    pub wheel_radius_mm: f64,
+    /// Distance between the two tyres' contact lines, mm.
+    pub track_mm: f64,
+    /// Share of the weight on the two wheels; the skids carry the rest.
+    pub wheel_load_share: f64,
+    /// Skid contact points in the body frame, mm (they share the rest of
+    /// the weight equally).
+    pub skids_mm: Vec<(f64, f64)>,
+    /// Tyre–floor friction coefficient (thesis: μ ≈ 0.7).
+    pub tyre_mu: f64,
+    /// Shear stiffness of a tyre's contact patch, N/m (both directions).
+    pub tyre_stiffness_n_m: f64,
+    /// Shear damping of a tyre's contact patch, N·s/m.
+    pub tyre_damping_n_s_m: f64,
+    /// Skid–floor friction coefficient.
+    pub skid_mu: f64,
+    /// Slip speed of a sliding tyre above which a report says "the wheel
+    /// slips", m/s.
+    pub slip_threshold_m_s: f64,
+    /// The two drive motors (identical).
+    pub motor: Stepper,
+    /// Timer clock of the motor timers, Hz.
+    pub timer_hz: u32,
+    /// The five IR sensors and their receivers.
+    pub ir: Ir,
+    /// The firmware's speed and acceleration choices.
+    pub firmware: FirmwareParams,
+    /// Largest share of μ·g the firmware's accelerations may use.
+    pub grip_margin: f64,
+}
+
+/// A stepper motor with its wheel.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Stepper {
+    /// Full-step angle, degrees (1.8° for a 200-step hybrid).
+    pub step_angle_deg: f64,
+    /// Rotor plus wheel inertia, kg·m².
+    pub rotor_inertia_kg_m2: f64,
+    /// Pull-out torque against step rate: (steps/s, mN·m), the first at 0
+    /// steps/s being the holding torque; linear between points.
+    pub pull_out: Vec<(f64, f64)>,
+    /// Viscous (back-EMF) damping of the rotor against the field, mN·m·s/rad.
+    pub damping_mn_m_s: f64,
+}
+
+/// The IR sensors.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Ir {
+    /// Standard deviation of the distance the receiver effectively judges,
+    /// mm (thesis table 4.1).
+    pub noise_mm: f64,
+    /// IR sample period, µs (one modulation period, thesis §1).
+    pub period_us: u32,
+    /// U1 to U5 in order: left, front-left, front, front-right, right.
+    pub sensors: Vec<Sensor>,
+}
+
+/// One emitter–receiver pair.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Sensor {
+    /// Name (U1 … U5).
+    pub name: String,
+    /// Position in the body frame, mm.
+    pub at_mm: (f64, f64),
+    /// Beam direction, degrees from forward, positive to the left.
+    pub angle_deg: f64,
+    /// Longest distance the ray is cast, mm.
+    pub range_mm: f64,
+    /// Detection distances of the receiver's settings, mm: bit k of the
+    /// code is set when the wall is nearer than `thresholds_mm[k]`.
+    pub thresholds_mm: Vec<f64>,
+}
+
+/// The firmware's build constants that are choices, not geometry.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct FirmwareParams {
+    /// Search acceleration, steps/s² (thesis β = 1000).
+    pub search_accel: u32,
+    /// Search speed, steps/s.
+    pub search_speed: u32,
+    /// Fast-run acceleration, steps/s².
+    pub fast_accel: u32,
+    /// Fast-run top speed, steps/s.
+    pub fast_top_speed: u32,
+    /// Fast-run outer-wheel speed in turns, steps/s.
+    pub fast_turn_speed: u32,
+    /// Pivot peak wheel speed, steps/s.
+    pub pivot_speed: u32,
+    /// Fewest steps between two posture corrections.
+    pub posture_gap: u16,
+    /// Time kept in hand to start a fast run, s.
+    pub reserve_s: f64,
+}
+
+impl Robot {
+    /// Reads and checks a robot file.
+    pub fn read(path: &Path) -> Result<Robot, RonError> {
+        let text = ron_file::read_text(path)?;
+        Robot::parse(path, &text)
+    }
+
+    /// Parses and checks robot text; `path` names it in errors.
+    pub fn parse(path: &Path, text: &str) -> Result<Robot, RonError> {
+        let robot: Robot = ron_file::parse(path, text)?;
+        robot
+            .check()
+            .map_err(|(field, expected)| RonError::field(path, text, field, expected))?;
+        Ok(robot)
+    }
+
+    /// Wheel travel per full step, m.
+    pub fn step_m(&self) -> f64 {
+        self.motor.step_angle_deg.to_radians() * self.wheel_radius_mm / 1000.0
+    }
+
+    /// Normal load on one wheel, N.
+    pub fn wheel_load_n(&self) -> f64 {
+        self.mass_kg * G * self.wheel_load_share / 2.0
+    }
+
+    /// The largest ground acceleration the tyres can give the whole mouse,
+    /// m/s²: μ·g times the wheels' share of the weight.
+    pub fn grip_limit(&self) -> f64 {
+        self.tyre_mu * G * self.wheel_load_share
+    }
+
+    /// Where the front sensor (U3) is in its cell when the mouse rests at
+    /// the cell's centre: the wall distance it then reads, mm.
+    fn front_stop_mm(&self, cell_mm: f64, wall_mm: f64) -> f64 {
+        cell_mm / 2.0 - wall_mm / 2.0 - self.ir.sensors[2].at_mm.0
+    }
+
+    /// The firmware's constants for this robot, a maze pitch, a number of
+    /// fast runs and a time limit.
+    pub fn firmware_config(
+        &self,
+        cell_mm: u32,
+        wall_mm: f64,
+        fast_runs: u8,
+        time_limit_s: f64,
+    ) -> firmware_core::Config {
+        let f = &self.firmware;
+        let front = &self.ir.sensors[2].thresholds_mm;
+        let stop = self.front_stop_mm(cell_mm as f64, wall_mm);
+        let align_mm = (front[2] - stop).max(0.0);
+        // At a cell's entry edge the front wall closing it is a cell away.
+        let edge_mm = (front[1] - (stop + cell_mm as f64 / 2.0)).max(0.0);
+        // The side sensors (U1, U5) look square across: a post's faces are
+        // half a wall either side of the cell edge.
+        let side_ahead = self.ir.sensors[0].at_mm.0;
+        firmware_core::Config {
+            timer_hz: self.timer_hz,
+            step_nm: (self.step_m() * 1e9).round() as u32,
+            track_um: (self.track_mm * 1000.0).round() as u32,
+            cell_mm,
+            search_accel: f.search_accel,
+            search_speed: f.search_speed,
+            fast_accel: f.fast_accel,
+            fast_top_speed: f.fast_top_speed,
+            fast_turn_speed: f.fast_turn_speed,
+            pivot_speed: f.pivot_speed,
+            align_um: (align_mm * 1000.0).round() as u32,
+            edge_at_front_um: (edge_mm * 1000.0).round() as u32,
+            edge_at_wall_end_um: ((side_ahead - wall_mm / 2.0) * 1000.0).round().max(0.0) as u32,
+            edge_at_wall_start_um: ((side_ahead + wall_mm / 2.0) * 1000.0).round().max(0.0) as u32,
+            posture_gap: f.posture_gap,
+            reserve_ms: (f.reserve_s * 1000.0).round() as u32,
+            fast_runs,
+            time_limit_ms: (time_limit_s * 1000.0).round() as u32,
+        }
+    }
+
+    /// The peak accelerations the firmware's choices ask for in a maze of
+    /// `cell_mm` pitch, m/s²: (straight, lateral in a turn).
+    pub fn planned_accelerations(&self, cell_mm: f64) -> (f64, f64) {
+        let step = self.step_m();
+        let f = &self.firmware;
+        let straight = f.fast_accel.max(f.search_accel) as f64 * step;
+        let r = cell_mm / 2000.0;
+        let (r1, r2) = (r - self.track_mm / 2000.0, r + self.track_mm / 2000.0);
+        let outer = f.fast_turn_speed.max(f.search_speed) as f64 * step;
+        let centre = outer * (r1 + r2) / (2.0 * r2);
+        (straight, centre * centre / r)
+    }
+
+    /// The first field that breaks a rule, with what was expected.
+    fn check(&self) -> Result<(), (&'static str, String)> {
+        let positive = |name: &'static str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err((name, format!("a positive number, got {v}")))
+            }
+        };
+        positive("mass_kg", self.mass_kg)?;
+        positive("yaw_inertia_kg_m2", self.yaw_inertia_kg_m2)?;
+        positive("wheel_radius_mm", self.wheel_radius_mm)?;
+        positive("track_mm", self.track_mm)?;
+        positive("tyre_mu", self.tyre_mu)?;
+        positive("slip_threshold_m_s", self.slip_threshold_m_s)?;
+        positive("tyre_stiffness_n_m", self.tyre_stiffness_n_m)?;
+        positive("step_angle_deg", self.motor.step_angle_deg)?;
+        positive("rotor_inertia_kg_m2", self.motor.rotor_inertia_kg_m2)?;
+        positive("grip_margin", self.grip_margin)?;
+        let at_least_zero = |name: &'static str, v: f64| {
+            if v.is_finite() && v >= 0.0 {
+                Ok(())
+            } else {
+                Err((name, format!("zero or more, got {v}")))
+            }
+        };
+        at_least_zero("noise_mm", self.ir.noise_mm)?;
+        at_least_zero("skid_mu", self.skid_mu)?;
+        at_least_zero("tyre_damping_n_s_m", self.tyre_damping_n_s_m)?;
+        at_least_zero("damping_mn_m_s", self.motor.damping_mn_m_s)?;
+        at_least_zero("com_ahead_mm", self.com_ahead_mm.abs())?;
+        if !(self.wheel_load_share > 0.0 && self.wheel_load_share <= 1.0) {
+            return Err(("wheel_load_share", "a share in (0, 1]".into()));
+        }
+        if self.wheel_load_share < 1.0 && self.skids_mm.is_empty() {
+            return Err(("skids_mm", "a skid to carry the rest of the weight".into()));
+        }
+        if self.outline_mm.len() < 3 || !convex(&self.outline_mm) {
+            return Err((
+                "outline_mm",
+                "a convex polygon of 3 or more points, counter-clockwise".into(),
+            ));
+        }
+        let po = &self.motor.pull_out;
+        if po.is_empty() || po[0].0 != 0.0 || po.windows(2).any(|w| w[1].0 <= w[0].0) {
+            return Err((
+                "pull_out",
+                "(steps/s, mN·m) points from 0 steps/s with rising speeds".into(),
+            ));
+        }
+        if po.iter().any(|p| !(p.1 >= 0.0)) {
+            return Err(("pull_out", "torques of zero or more".into()));
+        }
+        if self.timer_hz == 0 {
+            return Err(("timer_hz", "a clock above 0 Hz".into()));
+        }
+        if self.ir.period_us == 0 {
+            return Err(("period_us", "a sample period above 0 µs".into()));
+        }
+        let bits = [2usize, 1, 3, 1, 2];
+        if self.ir.sensors.len() != 5 {
+            return Err(("sensors", "five sensors, U1 to U5".into()));
+        }
+        for (s, bits) in self.ir.sensors.iter().zip(bits) {
+            let t = &s.thresholds_mm;
+            if t.len() != bits || t.windows(2).any(|w| w[1] >= w[0]) || t.iter().any(|&v| v <= 0.0)
+            {
+                return Err((
+                    "thresholds_mm",
+                    format!(
+                        "{} falling positive distances for {} (sides 2, diagonals 1, front 3)",
+                        bits, s.name
+                    ),
+                ));
+            }
+            if !(s.range_mm >= t[0]) {
+                return Err((
+                    "range_mm",
+                    format!("a range of at least {} mm for {}", t[0], s.name),
+                ));
+            }
+        }
+        let f = &self.firmware;
+        if [
+            f.search_accel,
+            f.search_speed,
+            f.fast_accel,
+            f.fast_top_speed,
+            f.fast_turn_speed,
+            f.pivot_speed,
+        ]
+        .contains(&0)
+        {
+            return Err(("firmware", "speeds and accelerations above 0".into()));
+        }
+        if self.track_mm >= 180.0 {
+            return Err(("track_mm", "a track narrower than a cell".into()));
+        }
+        let (straight, lateral) = self.planned_accelerations(180.0);
+        let limit = self.grip_margin * self.tyre_mu * G;
+        if straight > limit || lateral > limit {
+            return Err((
+                "firmware",
+                format!(
+                    "accelerations within grip_margin·μ·g = {limit:.2} m/s², \
+                     got {straight:.2} m/s² on straights and {lateral:.2} m/s² in turns"
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Whether the points make a convex, counter-clockwise polygon.
+fn convex(p: &[(f64, f64)]) -> bool {
+    (0..p.len()).all(|i| {
+        let (a, b, c) = (p[i], p[(i + 1) % p.len()], p[(i + 2) % p.len()]);
+        (b.0 - a.0) * (c.1 - b.1) - (b.1 - a.1) * (c.0 - b.0) > 0.0
+    })
+}
+
+/// Pull-out torque at `steps_s`, N·m (linear between the table's points,
+/// the last value beyond it).
+pub fn pull_out_nm(table: &[(f64, f64)], steps_s: f64) -> f64 {
+    let s = steps_s.abs();
+    let mut prev = table[0];
+    for &p in table {
+        if s <= p.0 {
+            let t = if p.0 > prev.0 {
+                (s - prev.0) / (p.0 - prev.0)
+            } else {
+                1.0
+            };
+            return (prev.1 + t * (p.1 - prev.1)) / 1000.0;
+        }
+        prev = p;
+    }
+    prev.1 / 1000.0
+}

@@ -1,0 +1,80 @@
+//! Reading RON files (robots, scenes) with errors that name the file, the
+//! line and column, and what was expected.
+
+use std::path::{Path, PathBuf};
+
+/// A RON file that could not be used.
+#[derive(Debug, thiserror::Error)]
+pub enum RonError {
+    /// The file could not be read.
+    #[error("{}: {source}", file.display())]
+    Io {
+        /// The file.
+        file: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// The text is not the expected RON.
+    #[error("{}:{line}:{column}: {message}", file.display())]
+    Syntax {
+        /// The file.
+        file: PathBuf,
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// What RON expected there.
+        message: String,
+    },
+    /// A field has a value outside what it may take.
+    #[error("{}:{line}: field `{field}`: expected {expected}", file.display())]
+    Field {
+        /// The file.
+        file: PathBuf,
+        /// 1-based line of the field's first mention (1 if absent).
+        line: usize,
+        /// The field.
+        field: &'static str,
+        /// What it should be.
+        expected: String,
+    },
+}
+
+impl RonError {
+    /// An error on `field` of the RON `text` read from `path`.
+    pub fn field(path: &Path, text: &str, field: &'static str, expected: String) -> RonError {
+        let line = text
+            .lines()
+            .position(|l| {
+                let l = l.trim_start();
+                !l.starts_with("//")
+                    && l.starts_with(field)
+                    && l[field.len()..].trim_start().starts_with(':')
+            })
+            .map_or(1, |i| i + 1);
+        RonError::Field {
+            file: path.to_path_buf(),
+            line,
+            field,
+            expected,
+        }
+    }
+}
+
+/// The text of a file.
+pub fn read_text(path: &Path) -> Result<String, RonError> {
+    std::fs::read_to_string(path).map_err(|source| RonError::Io {
+        file: path.to_path_buf(),
+        source,
+    })
+}
+
+/// Parses RON text into `T`; `path` names it in errors.
+pub fn parse<T: serde::de::DeserializeOwned>(path: &Path, text: &str) -> Result<T, RonError> {
+    ron::from_str(text).map_err(|e| RonError::Syntax {
+        file: path.to_path_buf(),
+        line: e.span.start.line,
+        column: e.span.start.col,
+        message: e.code.to_string(),
+    })
+}

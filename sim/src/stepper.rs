@@ -1,0 +1,192 @@
+//! A stepper motor's rotor (with its wheel) following its step pulses.
+//!
+//! Each pulse advances the commanded rotor angle by one full step. The
+//! field pulls the rotor toward it with `T = T_po(ω)·sin(N_r·(θ_cmd − θ))`
+//! (`N_r` = rotor teeth, 50 for 1.8°: one electrical cycle is four full
+//! steps), `T_po(ω)` being the pull-out torque at the rotor's speed, plus a
+//! viscous back-EMF damping against the field's speed. When the load angle
+//! passes ±180° electrical the rotor falls back (or ahead) a whole cycle:
+//! four steps are lost, and counted.
+
+use std::f64::consts::PI;
+
+use crate::robot::{Stepper, pull_out_nm};
+
+/// The constants of one motor model.
+#[derive(Clone, Debug)]
+pub struct MotorModel {
+    step_rad: f64,
+    teeth: f64,
+    inertia: f64,
+    damping: f64,
+    pull_out: Vec<(f64, f64)>,
+}
+
+impl MotorModel {
+    /// The model of a robot file's motor.
+    pub fn new(m: &Stepper) -> MotorModel {
+        let step_rad = m.step_angle_deg.to_radians();
+        MotorModel {
+            step_rad,
+            teeth: PI / (2.0 * step_rad),
+            inertia: m.rotor_inertia_kg_m2,
+            damping: m.damping_mn_m_s / 1000.0,
+            pull_out: m.pull_out.clone(),
+        }
+    }
+
+    /// Rotor plus wheel inertia, kg·m².
+    pub fn inertia(&self) -> f64 {
+        self.inertia
+    }
+
+    /// One full step, rad.
+    pub fn step_rad(&self) -> f64 {
+        self.step_rad
+    }
+}
+
+/// The state of one rotor.
+#[derive(Clone, Debug, Default)]
+pub struct Rotor {
+    /// Rotor (and wheel) angle, rad.
+    pub angle: f64,
+    /// Rotor speed, rad/s.
+    pub speed: f64,
+    commanded: i64,
+    last_pulse_s: Option<f64>,
+    interval_s: f64,
+    direction: f64,
+    cycles_slipped: i64,
+    lost: u64,
+}
+
+impl Rotor {
+    /// A step pulse at simulated time `t_s`.
+    pub fn pulse(&mut self, forward: bool, t_s: f64) {
+        let dir = if forward { 1.0 } else { -1.0 };
+        self.commanded += dir as i64;
+        if let Some(last) = self.last_pulse_s {
+            self.interval_s = t_s - last;
+        }
+        self.direction = dir;
+        self.last_pulse_s = Some(t_s);
+    }
+
+    /// Steps commanded so far (forward positive).
+    pub fn commanded(&self) -> i64 {
+        self.commanded
+    }
+
+    /// Steps lost so far.
+    pub fn lost_steps(&self) -> u64 {
+        self.lost
+    }
+
+    /// Load angle, electrical rad, within ±π.
+    pub fn load_angle(&self, m: &MotorModel) -> f64 {
+        let e = m.teeth * (self.commanded as f64 * m.step_rad - self.angle);
+        e - 2.0 * PI * self.cycles_slipped as f64
+    }
+
+    /// The field's mean speed, rad/s: one step per last pulse interval
+    /// while pulses keep coming, zero once the next one is overdue.
+    fn field_speed(&self, m: &MotorModel, t_s: f64) -> f64 {
+        match self.last_pulse_s {
+            Some(last) if self.interval_s > 0.0 && t_s - last <= self.interval_s => {
+                self.direction * m.step_rad / self.interval_s
+            }
+            _ => 0.0,
+        }
+    }
+
+    /// Motor torque on the rotor now, N·m.
+    pub fn torque(&self, m: &MotorModel, t_s: f64) -> f64 {
+        let steps_s = self.speed / m.step_rad;
+        let e = m.teeth * (self.commanded as f64 * m.step_rad - self.angle);
+        pull_out_nm(&m.pull_out, steps_s) * e.sin()
+            - m.damping * (self.speed - self.field_speed(m, t_s))
+    }
+
+    /// The motor's torque acting over `dt` from `t_s`: changes the speed.
+    pub fn accelerate(&mut self, m: &MotorModel, t_s: f64, dt: f64) {
+        self.speed += self.torque(m, t_s) * dt / m.inertia;
+    }
+
+    /// The speed acting over `dt`: turns the rotor. A slipped electrical
+    /// cycle counts as four lost steps.
+    pub fn turn(&mut self, m: &MotorModel, dt: f64) {
+        self.angle += self.speed * dt;
+        let e = m.teeth * (self.commanded as f64 * m.step_rad - self.angle);
+        let cycles = ((e + PI) / (2.0 * PI)).floor() as i64;
+        if cycles != self.cycles_slipped {
+            self.lost += 4 * (cycles - self.cycles_slipped).unsigned_abs();
+            self.cycles_slipped = cycles;
+        }
+    }
+
+    /// Both halves of one semi-implicit Euler step, with no load.
+    #[cfg(test)]
+    fn advance(&mut self, m: &MotorModel, t_s: f64, dt: f64) {
+        self.accelerate(m, t_s, dt);
+        self.turn(m, dt);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn motor() -> MotorModel {
+        MotorModel::new(&Stepper {
+            step_angle_deg: 1.8,
+            rotor_inertia_kg_m2: 5e-6,
+            pull_out: vec![(0.0, 120.0), (2000.0, 35.0)],
+            damping_mn_m_s: 10.0,
+        })
+    }
+
+    #[test]
+    fn an_unloaded_rotor_follows_its_steps_and_settles_on_the_last() {
+        let m = motor();
+        let mut r = Rotor::default();
+        let mut t = 0.0;
+        // Ten steps at 500 steps/s, then 50 ms at rest.
+        for i in 0..30 {
+            if i < 10 {
+                r.pulse(true, t);
+            }
+            for _ in 0..200 {
+                r.advance(&m, t, 1e-5);
+                t += 1e-5;
+            }
+            if i < 10 {
+                // Never more than a step behind while stepping.
+                assert!((i + 1) as f64 * m.step_rad() - r.angle < m.step_rad());
+            }
+        }
+        assert!(
+            (r.angle - 10.0 * m.step_rad()).abs() < 0.02 * m.step_rad(),
+            "{}",
+            r.angle
+        );
+        assert_eq!(r.lost_steps(), 0);
+    }
+
+    #[test]
+    fn a_rotor_held_back_by_more_than_its_torque_loses_steps() {
+        let m = motor();
+        let mut r = Rotor::default();
+        // Steps far too fast for the rotor's inertia: 20 000 steps/s at once.
+        let mut t = 0.0;
+        for _ in 0..200 {
+            r.pulse(true, t);
+            for _ in 0..5 {
+                r.advance(&m, t, 1e-5);
+                t += 1e-5;
+            }
+        }
+        assert!(r.lost_steps() >= 4, "{}", r.lost_steps());
+        assert_eq!(r.lost_steps() % 4, 0);
+    }
+}

@@ -1,0 +1,537 @@
+//! The physics twin: the unchanged firmware on a simulated board, the mouse
+//! in a rapier maze, and a judge that times the runs.
+//!
+//! The clock is discrete-event on the motor timers' ticks (50 MHz on the
+//! thesis board): each motor's compare match fires the firmware's timer
+//! interrupt at exactly the tick it programmed, the IR sample interrupt
+//! fires once per sample period, and the main loop runs after every
+//! interrupt. Physics steps at a fixed rate between events; the rotors are
+//! integrated up to each event so that every step pulse lands on time.
+
+use firmware_core::{
+    Board, Cell, Dir, Firmware, Motor, Outcome, RouteKind, RunState, Side, Tables,
+};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::Serialize;
+
+use crate::grid::search_config;
+use crate::ir::IrSensors;
+use crate::mouse::Mouse;
+use crate::scene::Loaded;
+use crate::world::{CELL_M, Pose, WALL_M, cell_pose};
+
+/// Longest the mouse may press on a wall before it counts as a crash, s.
+const CRASH_CONTACT_S: f64 = 0.1;
+/// Longest the mouse may stand still while the firmware drives, s.
+const STUCK_S: f64 = 3.0;
+/// Farthest the mouse may be from where the firmware believes it is when
+/// it decides, m.
+const LOST_M: f64 = 0.045;
+
+/// Why a twin run could not start.
+#[derive(Debug, thiserror::Error)]
+pub enum TwinError {
+    /// The maze has unknown walls or the firmware refused it.
+    #[error("{0}")]
+    Maze(String),
+}
+
+/// One timed run (start cell left to goal cell entered).
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct RunReport {
+    /// "search" or "fast".
+    pub kind: &'static str,
+    /// When the mouse left the start cell, s since the start key.
+    pub start_s: f64,
+    /// Run time, s.
+    pub time_s: f64,
+    /// Cells entered.
+    pub cells: u32,
+    /// 90° turns (a 180° turn counts 2).
+    pub turns: u32,
+    /// IEEE score: run time + maze time (to the run's end) / 30, less 10 s
+    /// when the mouse was never touched.
+    pub score_s: f64,
+    /// Wall contacts begun during the run.
+    pub contacts: u32,
+    /// Motor steps lost during the run.
+    pub lost_steps: u64,
+    /// Largest tyre slip speed, m/s.
+    pub peak_slip_m_s: f64,
+    /// Largest lateral acceleration (10 ms mean) over μ·g.
+    pub peak_lateral_mu_g: f64,
+}
+
+/// Everything one competition in the twin measured.
+#[derive(Clone, Debug, Serialize)]
+pub struct TwinReport {
+    /// The maze.
+    pub maze: String,
+    /// The robot.
+    pub robot: String,
+    /// The strategy.
+    pub algorithm: &'static str,
+    /// Seed of the sensor noise.
+    pub seed: u64,
+    /// How the firmware's search ended ("solved", "no path", "stuck"), if it did.
+    pub outcome: Option<&'static str>,
+    /// The timed runs in order.
+    pub runs: Vec<RunReport>,
+    /// Simulated time from the start key to the end, s.
+    pub maze_time_s: f64,
+    /// Wall contacts in all.
+    pub contacts: u32,
+    /// Steps lost in all.
+    pub lost_steps: u64,
+    /// Largest tyre slip speed, m/s.
+    pub peak_slip_m_s: f64,
+    /// Largest lateral acceleration (10 ms mean) over μ·g.
+    pub peak_lateral_mu_g: f64,
+    /// Sides the firmware's map records differently from the real maze.
+    pub map_errors: u32,
+    /// Whether every fast run drove the cells of the brain's fast-run plan.
+    pub fast_path_followed: Option<bool>,
+    /// Why the competition failed, if it did.
+    pub failure: Option<String>,
+    /// Best run score, s.
+    pub best_score_s: Option<f64>,
+    /// Axle positions every 10 ms (x, y, heading), for pictures and logs.
+    #[serde(skip)]
+    pub trajectory: Vec<Pose>,
+}
+
+impl TwinReport {
+    /// Whether the competition went as a user expects: no failure, the
+    /// maze solved, a fast run made on the planned path.
+    pub fn ok(&self) -> bool {
+        self.failure.is_none()
+    }
+}
+
+/// The board side: step pulses to the rotors, timers on the event clock.
+struct Hw<'m> {
+    mouse: &'m mut Mouse,
+    due: [Option<u64>; 2],
+    now: u64,
+    ticks_per_ms: u64,
+}
+
+impl Board for Hw<'_> {
+    fn pulse(&mut self, motor: Motor, forward: bool) {
+        self.mouse.pulse(motor, forward);
+    }
+    fn arm(&mut self, motor: Motor, counts: Option<u32>) {
+        self.due[motor as usize] = counts.map(|c| self.now + c.max(1) as u64);
+    }
+    fn millis(&self) -> u32 {
+        (self.now / self.ticks_per_ms) as u32
+    }
+}
+
+/// Timing and scoring as the judges do it, from the true pose.
+#[derive(Default)]
+struct Judge {
+    cell: Option<Cell>,
+    heading_q: i64,
+    current: Option<RunReport>,
+    runs: Vec<RunReport>,
+    lateral_window: Vec<f64>,
+    contacts: u32,
+    lost_at_start: u64,
+}
+
+impl Judge {
+    fn quarter(heading: f64) -> i64 {
+        (heading / std::f64::consts::FRAC_PI_2).round() as i64
+    }
+}
+
+/// The cells a fast run's plan drives, the start first.
+fn planned_cells(fw: &Firmware) -> Vec<Cell> {
+    let mut probe = fw.brain().clone();
+    let limits = *fw.limits();
+    let mut cells = vec![probe.position()];
+    if probe.plan_fast_run(RouteKind::LeastTime, &limits).is_none() {
+        return cells;
+    }
+    let mut heading = probe.heading();
+    let maze = probe.maze().clone();
+    while let Some(mv) = probe.next_fast_move(RouteKind::LeastTime, &limits) {
+        heading = heading.turn(mv.turn);
+        for _ in 0..mv.cells {
+            match maze.neighbour(*cells.last().expect("not empty"), heading) {
+                Some(c) => cells.push(c),
+                None => return cells,
+            }
+        }
+    }
+    cells
+}
+
+/// Runs the scene's competition in the physics twin.
+pub fn run(loaded: &Loaded) -> Result<TwinReport, TwinError> {
+    let (file, robot, scene) = (&loaded.maze, &loaded.robot, &loaded.scene);
+    if let Some(c) = file.maze.cells().find(|&c| !file.maze.is_fully_known(c)) {
+        return Err(TwinError::Maze(format!(
+            "{}: cell ({}, {}) has unknown walls; the twin needs a fully known maze",
+            file.name, c.x, c.y
+        )));
+    }
+    let cfg = robot.firmware_config(
+        (CELL_M * 1000.0) as u32,
+        WALL_M * 1000.0,
+        scene.fast_runs,
+        scene.time_limit_s,
+    );
+    let tables = Tables::new(&cfg);
+    let mut fw =
+        Firmware::new(cfg, &tables, &search_config(file, loaded.strategy)).map_err(|e| {
+            TwinError::Maze(format!(
+                "{}: the firmware cannot use this maze: {e:?}",
+                file.name
+            ))
+        })?;
+
+    let dt = 1.0 / scene.physics_hz;
+    let f = robot.timer_hz as u64;
+    let phys_ticks = (f as f64 * dt).round().max(1.0) as u64;
+    let ir_ticks = (f * robot.ir.period_us as u64 / 1_000_000).max(1);
+    let mut pose = cell_pose(file.start, file.start_heading());
+    let (along, across, turn) = scene.start_error;
+    (pose.x, pose.y) = pose.apply((along / 1000.0, across / 1000.0));
+    pose.heading += turn.to_radians();
+    let mut mouse = Mouse::new(Some(file), robot, pose, dt);
+    let ir = IrSensors::new(&robot.ir);
+    let mut rng = ChaCha8Rng::seed_from_u64(scene.seed);
+    let mu_g = robot.tyre_mu * crate::robot::G;
+
+    let mut judge = Judge {
+        cell: Some(file.start),
+        heading_q: Judge::quarter(pose.heading),
+        ..Judge::default()
+    };
+    let mut report = TwinReport {
+        maze: file.name.clone(),
+        robot: robot.name.clone(),
+        algorithm: loaded.strategy.name(),
+        seed: scene.seed,
+        outcome: None,
+        runs: Vec::new(),
+        maze_time_s: 0.0,
+        contacts: 0,
+        lost_steps: 0,
+        peak_slip_m_s: 0.0,
+        peak_lateral_mu_g: 0.0,
+        map_errors: 0,
+        fast_path_followed: None,
+        failure: None,
+        best_score_s: None,
+        trajectory: Vec::new(),
+    };
+
+    let mut hw = Hw {
+        mouse: &mut mouse,
+        due: [None; 2],
+        now: 0,
+        ticks_per_ms: (f / 1000).max(1),
+    };
+    let first = ir.sample(&hw.mouse.world, pose, &mut rng);
+    fw.on_sensors(first.map(|r| r.code));
+    fw.start(&mut hw);
+    fw.poll(&mut hw);
+
+    let limit_ticks = (scene.time_limit_s * f as f64) as u64;
+    let mut next_ir = ir_ticks;
+    let mut step_index = 0u64;
+    let mut touching_since: Option<f64> = None;
+    let mut still_since = (0.0, pose);
+    let mut believed = (fw.brain().position(), fw.brain().heading());
+    let mut plan: Option<(Vec<Cell>, Vec<Cell>)> = None;
+    let mut last_state = fw.state();
+    let mut last_lost = 0;
+
+    while fw.state() != RunState::Done && report.failure.is_none() {
+        let end = hw.now - hw.now % phys_ticks + phys_ticks;
+        loop {
+            let next = [hw.due[0], hw.due[1], Some(next_ir)]
+                .into_iter()
+                .flatten()
+                .min()
+                .expect("the IR clock always runs");
+            if next > end {
+                break;
+            }
+            hw.now = next;
+            hw.mouse.advance_rotors(next as f64 / f as f64);
+            for motor in [Motor::Left, Motor::Right] {
+                if hw.due[motor as usize] == Some(next) {
+                    hw.due[motor as usize] = None;
+                    fw.on_timer(motor, &mut hw);
+                }
+            }
+            if next_ir == next {
+                let p = hw.mouse.world.pose();
+                let readings = ir.sample(&hw.mouse.world, p, &mut rng);
+                fw.on_sensors(readings.map(|r| r.code));
+                next_ir += ir_ticks;
+            }
+            fw.poll(&mut hw);
+        }
+        hw.now = end;
+        hw.mouse.advance_rotors(end as f64 / f as f64);
+        let sample = hw.mouse.step();
+        step_index += 1;
+        let t = end as f64 / f as f64;
+        let p = hw.mouse.world.pose();
+        if step_index % (scene.physics_hz as u64 / 100).max(1) == 0 {
+            report.trajectory.push(p);
+            if let Some(from) = std::env::var("TWIN_TRACE")
+                .ok()
+                .and_then(|v| v.parse::<f64>().ok())
+            {
+                if t >= from && step_index % 50 == 0 {
+                    eprintln!(
+                        "t={t:.2} x={:.4} y={:.4} h={:.1}° {:?} touching={}",
+                        p.x,
+                        p.y,
+                        p.heading.to_degrees(),
+                        fw.state(),
+                        hw.mouse.world.touching()
+                    );
+                }
+            }
+        }
+
+        if let Some((a, b)) = std::env::var("TWIN_WINDOW").ok().and_then(|v| {
+            v.split_once(',')
+                .map(|(a, b)| (a.parse::<f64>().unwrap(), b.parse::<f64>().unwrap()))
+        }) {
+            if t >= a && t <= b && step_index % 5 == 0 {
+                let r = hw.mouse.rotors();
+                eprintln!(
+                    "t={t:.3} x={:.4} y={:.4} h={:.2} wl={:.3} wr={:.3} slip={:.3},{:.3} slid={:.5},{:.5} lat={:.2}",
+                    p.x,
+                    p.y,
+                    p.heading.to_degrees(),
+                    r[0].speed * 0.025,
+                    r[1].speed * 0.025,
+                    sample.slip[0],
+                    sample.slip[1],
+                    sample.slid[0],
+                    sample.slid[1],
+                    sample.lateral
+                );
+            }
+        }
+        if std::env::var_os("TWIN_LOST").is_some() && hw.mouse.lost_steps() != last_lost {
+            last_lost = hw.mouse.lost_steps();
+            let r = hw.mouse.rotors();
+            eprintln!(
+                "t={t:.3} lost={last_lost} x={:.3} y={:.3} h={:.1} speeds {:.1} {:.1} rad/s {:?}",
+                p.x,
+                p.y,
+                p.heading.to_degrees(),
+                r[0].speed,
+                r[1].speed,
+                fw.state()
+            );
+        }
+        // Acceleration over μ·g, as a 10 ms mean.
+        let window = (scene.physics_hz / 100.0).round().max(1.0) as usize;
+        judge.lateral_window.push(sample.lateral);
+        if judge.lateral_window.len() > window {
+            judge.lateral_window.remove(0);
+        }
+        let lateral =
+            (judge.lateral_window.iter().sum::<f64>() / judge.lateral_window.len() as f64).abs()
+                / mu_g;
+        let slip = sample.slip[0].max(sample.slip[1]);
+        report.peak_slip_m_s = report.peak_slip_m_s.max(slip);
+        report.peak_lateral_mu_g = report.peak_lateral_mu_g.max(lateral);
+
+        // Wall contacts.
+        let touching = hw.mouse.world.touching();
+        match (touching, touching_since) {
+            (true, None) => {
+                touching_since = Some(t);
+                judge.contacts += 1;
+                if let Some(run) = &mut judge.current {
+                    run.contacts += 1;
+                }
+            }
+            (true, Some(since)) if t - since > CRASH_CONTACT_S => {
+                report.failure = Some(format!(
+                    "crash: pressed on a wall for over {CRASH_CONTACT_S} s at ({:.3}, {:.3}) m, t = {t:.2} s",
+                    p.x, p.y
+                ));
+            }
+            (false, _) => touching_since = None,
+            _ => {}
+        }
+
+        // Stuck: standing still while the firmware drives.
+        let moved = ((p.x - still_since.1.x).powi(2) + (p.y - still_since.1.y).powi(2)).sqrt();
+        if moved > 0.005 || (p.heading - still_since.1.heading).abs() > 0.05 {
+            still_since = (t, p);
+        } else if t - still_since.0 > STUCK_S {
+            report.failure = Some(format!("stuck at ({:.3}, {:.3}) m, t = {t:.2} s", p.x, p.y));
+        }
+
+        // Lost: a decision is taken on entering the cell the brain was in,
+        // which the mouse should then be entering.
+        let now_believed = (fw.brain().position(), fw.brain().heading());
+        if fw.state() == RunState::Search && now_believed != believed {
+            let (cell, heading) = believed;
+            believed = now_believed;
+            let edge = cell_pose(cell, heading).apply((-CELL_M / 2.0, 0.0));
+            let off = ((p.x - edge.0).powi(2) + (p.y - edge.1).powi(2)).sqrt();
+            if std::env::var_os("TWIN_DEBUG").is_some() {
+                let (s, c) = p.heading.sin_cos();
+                let along = (p.x - edge.0) * c + (p.y - edge.1) * s;
+                let across = -(p.x - edge.0) * s + (p.y - edge.1) * c;
+                let wrong: Vec<_> = Dir::ALL
+                    .iter()
+                    .filter(|&&d| {
+                        let k = fw.brain().maze().side(cell, d);
+                        k != Side::Unknown && k != file.maze.side(cell, d)
+                    })
+                    .collect();
+                eprintln!(
+                    "t={t:.2} cell=({},{}) {:?} along={:+.1} across={:+.1} heading_err={:+.2}° wrong={wrong:?}",
+                    cell.x,
+                    cell.y,
+                    heading,
+                    along * 1000.0,
+                    across * 1000.0,
+                    (p.heading - cell_pose(cell, heading).heading)
+                        .sin()
+                        .asin()
+                        .to_degrees()
+                );
+            }
+            if off > LOST_M {
+                report.failure = Some(format!(
+                    "lost: the firmware believes it is entering ({}, {}) but the mouse is {:.0} mm from that edge, t = {t:.2} s",
+                    cell.x,
+                    cell.y,
+                    off * 1000.0
+                ));
+            }
+        }
+
+        // Fast-run plan against the cells driven.
+        if fw.state() != last_state {
+            if fw.state() == RunState::FastRun {
+                plan = Some((planned_cells(&fw), Vec::new()));
+            }
+            if last_state == RunState::FastRun {
+                if let Some((want, got)) = plan.take() {
+                    let followed = report.fast_path_followed.unwrap_or(true) && want == got;
+                    report.fast_path_followed = Some(followed);
+                }
+            }
+            last_state = fw.state();
+        }
+
+        // The judge's gates: leaving the start cell, entering a goal cell.
+        let cell = p.cell();
+        if cell != judge.cell {
+            if let (Some((_, got)), Some(c)) = (&mut plan, cell) {
+                if got.is_empty() {
+                    got.push(file.start);
+                }
+                got.push(c);
+            }
+            let lost = hw.mouse.lost_steps();
+            if judge.cell == Some(file.start) && judge.current.is_none() {
+                let kind = match fw.state() {
+                    RunState::Search => Some("search"),
+                    RunState::FastRun => Some("fast"),
+                    _ => None,
+                };
+                judge.current = kind.map(|kind| RunReport {
+                    kind,
+                    start_s: t,
+                    time_s: 0.0,
+                    cells: 0,
+                    turns: 0,
+                    score_s: 0.0,
+                    contacts: 0,
+                    lost_steps: 0,
+                    peak_slip_m_s: 0.0,
+                    peak_lateral_mu_g: 0.0,
+                });
+                judge.lost_at_start = lost;
+            }
+            if let Some(run) = &mut judge.current {
+                run.cells += 1;
+                if cell.is_some_and(|c| file.goals.contains(c)) {
+                    run.time_s = t - run.start_s;
+                    run.lost_steps = lost - judge.lost_at_start;
+                    run.score_s = run.time_s + t / 30.0 - 10.0;
+                    judge
+                        .runs
+                        .push(judge.current.take().expect("matched above"));
+                }
+            }
+            judge.cell = cell;
+        }
+        let q = Judge::quarter(p.heading);
+        if let Some(run) = &mut judge.current {
+            run.turns += (q - judge.heading_q).unsigned_abs() as u32;
+            run.peak_slip_m_s = run.peak_slip_m_s.max(slip);
+            run.peak_lateral_mu_g = run.peak_lateral_mu_g.max(lateral);
+        }
+        judge.heading_q = q;
+
+        if end >= limit_ticks {
+            if judge.runs.is_empty() {
+                report.failure = Some(format!(
+                    "time limit: {} s passed without reaching the goal",
+                    scene.time_limit_s
+                ));
+            }
+            break;
+        }
+    }
+
+    let t_end = hw.now as f64 / f as f64;
+    report.maze_time_s = t_end;
+    report.contacts = judge.contacts;
+    report.lost_steps = hw.mouse.lost_steps();
+    report.outcome = fw.outcome().map(crate::grid::outcome_str);
+    let known = fw.brain().maze();
+    report.map_errors = file
+        .maze
+        .cells()
+        .flat_map(|c| Dir::ALL.map(|d| (c, d)))
+        .filter(|&(c, d)| {
+            let k = known.side(c, d);
+            k != Side::Unknown && k != file.maze.side(c, d)
+        })
+        .count() as u32;
+    report.best_score_s = judge
+        .runs
+        .iter()
+        .map(|r| r.score_s)
+        .min_by(|a, b| a.total_cmp(b));
+    report.runs = judge.runs;
+    if report.failure.is_none() {
+        report.failure = match fw.outcome() {
+            Some(Outcome::Solved) if report.runs.is_empty() => {
+                Some("the search ended without entering the goal".into())
+            }
+            Some(Outcome::Solved) => None,
+            Some(o) => Some(format!("the search ended: {}", crate::grid::outcome_str(o))),
+            None => Some("the search did not finish in the time limit".into()),
+        };
+    }
+    if report.failure.is_none() && report.fast_path_followed == Some(false) {
+        report.failure = Some("a fast run left the brain's planned path".into());
+    }
+    if report.failure.is_none() && scene.fast_runs > 0 && fw.fast_runs_done() == 0 {
+        report.failure = Some("no fast run was made".into());
+    }
+    Ok(report)
+}

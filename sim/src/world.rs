@@ -1,0 +1,218 @@
+//! The rapier2d world: the maze's walls and posts as fixed colliders, the
+//! mouse as one dynamic body, seen from above with no gravity in the plane.
+
+use firmware_core::{Cell, Dir, Side};
+use rapier2d::prelude::*;
+
+use crate::mazefile::MazeFile;
+use crate::robot::Robot;
+
+/// Classic maze pitch, m.
+pub const CELL_M: f64 = 0.18;
+/// Wall (and post) thickness, m.
+pub const WALL_M: f64 = 0.012;
+
+/// A planar pose: position of the axle midpoint (m) and heading (rad, 0
+/// along +x, counter-clockwise).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pose {
+    /// x, m.
+    pub x: f64,
+    /// y, m.
+    pub y: f64,
+    /// Heading, rad.
+    pub heading: f64,
+}
+
+impl Pose {
+    /// A body-frame point (m) in the world frame.
+    pub fn apply(&self, (bx, by): (f64, f64)) -> (f64, f64) {
+        let (s, c) = self.heading.sin_cos();
+        (self.x + c * bx - s * by, self.y + s * bx + c * by)
+    }
+
+    /// The maze cell the axle midpoint is over.
+    pub fn cell(&self) -> Option<Cell> {
+        let (cx, cy) = ((self.x / CELL_M).floor(), (self.y / CELL_M).floor());
+        (0.0..32.0)
+            .contains(&cx)
+            .then_some(())
+            .filter(|_| (0.0..32.0).contains(&cy))
+            .map(|_| Cell::new(cx as u8, cy as u8))
+    }
+}
+
+/// The pose of the mouse at rest at a cell's centre facing `dir`.
+pub fn cell_pose(cell: Cell, dir: Dir) -> Pose {
+    let heading = match dir {
+        Dir::East => 0.0,
+        Dir::North => std::f64::consts::FRAC_PI_2,
+        Dir::West => std::f64::consts::PI,
+        Dir::South => -std::f64::consts::FRAC_PI_2,
+    };
+    Pose {
+        x: (cell.x as f64 + 0.5) * CELL_M,
+        y: (cell.y as f64 + 0.5) * CELL_M,
+        heading,
+    }
+}
+
+/// The wall rectangles of a maze: (centre x, centre y, half width, half
+/// height), m; posts at every lattice point, a wall between two posts.
+pub fn wall_boxes(file: &MazeFile) -> Vec<(f64, f64, f64, f64)> {
+    let (w, h) = (file.maze.width(), file.maze.height());
+    let (half_t, half_l) = (WALL_M / 2.0, (CELL_M - WALL_M) / 2.0);
+    let mut boxes = Vec::new();
+    for x in 0..=w {
+        for y in 0..=h {
+            boxes.push((x as f64 * CELL_M, y as f64 * CELL_M, half_t, half_t));
+        }
+    }
+    let wall = |c: Cell, d: Dir| file.maze.side(c, d) != Side::Open;
+    for x in 0..w {
+        for y in 0..h {
+            let c = Cell::new(x as u8, y as u8);
+            let (x0, y0) = (x as f64 * CELL_M, y as f64 * CELL_M);
+            if wall(c, Dir::South) {
+                boxes.push((x0 + CELL_M / 2.0, y0, half_l, half_t));
+            }
+            if wall(c, Dir::West) {
+                boxes.push((x0, y0 + CELL_M / 2.0, half_t, half_l));
+            }
+            if y + 1 == h && wall(c, Dir::North) {
+                boxes.push((x0 + CELL_M / 2.0, y0 + CELL_M, half_l, half_t));
+            }
+            if x + 1 == w && wall(c, Dir::East) {
+                boxes.push((x0 + CELL_M, y0 + CELL_M / 2.0, half_t, half_l));
+            }
+        }
+    }
+    boxes
+}
+
+/// The physics world with the mouse in it.
+pub struct World {
+    physics: PhysicsWorld,
+    body: RigidBodyHandle,
+    chassis: ColliderHandle,
+    com_ahead: f64,
+}
+
+fn v2(x: f64, y: f64) -> Vector {
+    Vector::new(x as Real, y as Real)
+}
+
+impl World {
+    /// A world with the walls of `maze` (or an open floor) and the mouse at
+    /// `pose`, at rest; physics steps of `dt` seconds.
+    pub fn new(maze: Option<&MazeFile>, robot: &Robot, pose: Pose, dt: f64) -> World {
+        let mut physics = PhysicsWorld::new();
+        physics.gravity = Vector::ZERO;
+        physics.integration_parameters.dt = dt as Real;
+        physics.integration_parameters.length_unit = 0.1;
+        if let Some(file) = maze {
+            let ground = physics.insert_body(RigidBodyBuilder::fixed());
+            for (x, y, hx, hy) in wall_boxes(file) {
+                physics.insert_collider(
+                    ColliderBuilder::cuboid(hx as Real, hy as Real)
+                        .translation(v2(x, y))
+                        .friction(0.3),
+                    Some(ground),
+                );
+            }
+        }
+        let com = robot.com_ahead_mm / 1000.0;
+        let points = robot
+            .outline_mm
+            .iter()
+            .map(|&(x, y)| v2(x / 1000.0, y / 1000.0))
+            .collect();
+        let chassis = ColliderBuilder::convex_polyline(points)
+            .expect("the robot check proved the outline convex")
+            .density(0.0)
+            .friction(0.3)
+            .restitution(0.0);
+        let body = RigidBodyBuilder::dynamic()
+            .pose(Pose2::new(v2(pose.x, pose.y), pose.heading as Real))
+            .additional_mass_properties(MassProperties::new(
+                v2(com, 0.0),
+                robot.mass_kg as Real,
+                robot.yaw_inertia_kg_m2 as Real,
+            ))
+            .can_sleep(false);
+        let (body, chassis) = physics.insert(body, chassis);
+        World {
+            physics,
+            body,
+            chassis,
+            com_ahead: com,
+        }
+    }
+
+    fn rb(&self) -> &RigidBody {
+        &self.physics.bodies[self.body]
+    }
+
+    /// The mouse's pose (axle midpoint).
+    pub fn pose(&self) -> Pose {
+        let p = self.rb().position();
+        Pose {
+            x: p.translation.x as f64,
+            y: p.translation.y as f64,
+            heading: p.rotation.angle() as f64,
+        }
+    }
+
+    /// Velocity of the centre of mass (m/s) and yaw rate (rad/s).
+    pub fn velocity(&self) -> ((f64, f64), f64) {
+        let v = self.rb().linvel();
+        ((v.x as f64, v.y as f64), self.rb().angvel() as f64)
+    }
+
+    /// The centre of mass, world frame, m.
+    pub fn centre_of_mass(&self) -> (f64, f64) {
+        self.pose().apply((self.com_ahead, 0.0))
+    }
+
+    /// Applies an impulse (N·s) at a world point (m) to the mouse.
+    pub fn push(&mut self, impulse: (f64, f64), at: (f64, f64)) {
+        self.physics.bodies[self.body].apply_impulse_at_point(
+            v2(impulse.0, impulse.1),
+            v2(at.0, at.1),
+            true,
+        );
+    }
+
+    /// Puts the mouse at `pose`, at rest (for replaying a path).
+    pub fn place(&mut self, pose: Pose) {
+        let body = &mut self.physics.bodies[self.body];
+        body.set_position(Pose2::new(v2(pose.x, pose.y), pose.heading as Real), true);
+        body.set_linvel(Vector::ZERO, true);
+        body.set_angvel(0.0, true);
+    }
+
+    /// One physics step.
+    pub fn step(&mut self) {
+        self.physics.step();
+    }
+
+    /// Whether the chassis touches a wall or post now.
+    pub fn touching(&self) -> bool {
+        self.physics
+            .narrow_phase
+            .contact_pairs_with(self.chassis)
+            .any(|pair| {
+                pair.find_deepest_contact()
+                    .is_some_and(|(_, c)| c.dist <= 1e-4)
+            })
+    }
+
+    /// Distance (m) from `from` along `angle` to the first wall or post
+    /// within `range`, by a parry ray cast.
+    pub fn ray(&self, from: (f64, f64), angle: f64, range: f64) -> Option<f64> {
+        let ray = Ray::new(v2(from.0, from.1), v2(angle.cos(), angle.sin()));
+        self.physics
+            .cast_ray(&ray, range as Real, true, QueryFilter::only_fixed())
+            .map(|(_, toi)| toi as f64)
+    }
+}
