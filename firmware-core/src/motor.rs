@@ -3,9 +3,6 @@
 
 use crate::accel::AccelTable;
 
-/// Intervals over which [`Drive::lag_one_step`] spreads one step.
-pub const STRETCH: u8 = 8;
-
 /// The two drive motors.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Motor {
@@ -74,13 +71,28 @@ pub(crate) struct Drive {
 
 impl Drive {
     /// Starts `leg` and returns the timer count to the first step.
-    pub fn begin(&mut self, leg: Leg, table: &AccelTable) -> u32 {
+    pub fn begin(&mut self, leg: Leg, table: &AccelTable, hold: u16) -> u32 {
         self.leg = Some(leg);
         self.remaining = leg.steps;
-        if self.moving {
+        if let Profile::Scaled { .. } = leg.profile {
+            // The inner wheel of a turn runs at its share of the turn
+            // speed, whatever speed the straight before it ended at.
+            self.index = hold;
+        } else if matches!(leg.profile, Profile::Ramp { top, end } if top == end && top == hold) {
+            // So does the outer wheel: both start the turn together.
+            self.index = hold;
+        } else if self.moving {
             self.index = self.next_index(leg, leg.steps);
         }
         self.counts(table)
+    }
+
+    /// Steps the current leg needs to slow to its end speed.
+    pub fn braking_steps(&self) -> u32 {
+        match self.leg.map(|l| l.profile) {
+            Some(Profile::Ramp { end, .. }) => self.index.saturating_sub(end) as u32,
+            _ => 0,
+        }
     }
 
     /// Steps left in the current leg.
@@ -107,15 +119,32 @@ impl Drive {
         fresh
     }
 
-    /// Falls one step behind gently: the next [`STRETCH`] intervals are
-    /// each 1/[`STRETCH`] longer (at speed a skipped step would jolt the
-    /// rotor out of step). False if a correction is pending.
-    pub fn lag_one_step(&mut self) -> bool {
-        let fresh = !self.skip && self.stretch == 0 && self.leg.is_some();
+    /// Falls `eighths`/8 of a step behind gently: each of the next
+    /// `eighths` intervals is 1/8 longer (at speed, a skipped step would
+    /// jolt the rotor out of step). False if a correction is pending.
+    pub fn lag(&mut self, eighths: u8) -> bool {
+        let fresh = !self.skip && self.stretch == 0 && self.leg.is_some() && eighths > 0;
         if fresh {
-            self.stretch = STRETCH;
+            self.stretch = eighths;
         }
         fresh
+    }
+
+    /// Whether the leg cruises at its top index with more than `margin`
+    /// steps before it must slow down.
+    pub fn cruising(&self, margin: u32) -> bool {
+        match self.leg.map(|l| l.profile) {
+            Some(Profile::Ramp { top, end }) => {
+                self.index == top && self.remaining > margin + top.saturating_sub(end) as u32
+            }
+            _ => false,
+        }
+    }
+
+    /// Drops a pending skip or lag.
+    pub fn cancel_correction(&mut self) {
+        self.skip = false;
+        self.stretch = 0;
     }
 
     /// The timer count of the current speed (unscaled).
@@ -201,7 +230,7 @@ impl Drive {
         }
         if self.stretch > 0 {
             self.stretch -= 1;
-            c += c / STRETCH as u64;
+            c += c / 8;
         }
         c.min(u32::MAX as u64) as u32
     }
@@ -221,7 +250,7 @@ mod tests {
             profile: Profile::Ramp { top: 100, end: 0 },
         };
         let mut counts = [0u32; 300];
-        counts[0] = d.begin(leg, &table);
+        counts[0] = d.begin(leg, &table, 0);
         let mut n = 1;
         loop {
             let (tick, next) = d.tick(&table);
@@ -256,6 +285,7 @@ mod tests {
                 profile: Profile::Ramp { top: 5, end: 0 },
             },
             &table,
+            0,
         );
         assert!(d.skip_next());
         assert_eq!(d.tick(&table).0.pulse, None);

@@ -46,6 +46,9 @@ pub const FRONT_NEAR: u8 = 0x04;
 /// decides, so that the next move is queued before the edge.
 const LOOKAHEAD: u32 = 8;
 
+/// IR samples in a row that must ask for the same posture correction.
+const DEBOUNCE: u8 = 3;
+
 /// The robot-specific constants the firmware is built with.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Config {
@@ -67,6 +70,18 @@ pub struct Config {
     pub fast_top_speed: u32,
     /// Fast-run speed of the outer wheel in turns, steps/s.
     pub fast_turn_speed: u32,
+    /// Turn calibration: the arc's radius is made this much smaller, µm,
+    /// so that it does not end outside its line (the tyres' lateral give
+    /// and the yaw lag carry the mouse out; thesis §4.3: "the real K
+    /// differs from R1/R2").
+    pub turn_inset_um: u32,
+    /// Turn calibration: how far the mouse ends behind the arc's end, µm;
+    /// the straight after the arc is that much longer.
+    pub turn_lag_um: u32,
+    /// Continuous 90° turns in the search (else stop and pivot, §4.3).
+    pub search_continuous_turns: bool,
+    /// Continuous 90° turns in fast runs.
+    pub fast_continuous_turns: bool,
     /// Peak wheel speed of a pivot, steps/s (search table).
     pub pivot_speed: u32,
     /// Travel left to the stop point when the front sensor first reports
@@ -212,6 +227,7 @@ pub struct Firmware<'t> {
     next_move: Option<Move>,
     since_skip: u16,
     half_steps_owed: u8,
+    request: (i8, u8),
     aligned: bool,
     residual_nm: i64,
     facing_out: bool,
@@ -286,6 +302,7 @@ impl<'t> Firmware<'t> {
             next_move: None,
             since_skip: u16::MAX,
             half_steps_owed: 0,
+            request: (0, 0),
             aligned: false,
             residual_nm: 0,
             facing_out: false,
@@ -522,6 +539,15 @@ impl<'t> Firmware<'t> {
         }
     }
 
+    /// Whether 90° turns of the current run are continuous (else in place).
+    fn continuous_turns(&self) -> bool {
+        if self.fast_table {
+            self.cfg.fast_continuous_turns
+        } else {
+            self.cfg.search_continuous_turns
+        }
+    }
+
     /// Steps for `um` of straight, carrying the rounding to the next one.
     fn straight_steps(&mut self, um: u64) -> u32 {
         let exact = um as i64 * 1000 + self.residual_nm;
@@ -541,13 +567,17 @@ impl<'t> Firmware<'t> {
         let cells = mv.cells.max(1) as u64;
         let mut straight_um = match (mv.turn, self.place) {
             (Rel::Front, Place::Edge) => cells * cell,
-            (Rel::Left | Rel::Right, Place::Edge) => {
-                self.queue_arc(mv.turn, end != End::Stop && cells == 1);
-                (cells - 1) * cell
+            (Rel::Left | Rel::Right, Place::Edge) if self.continuous_turns() => {
+                self.queue_arc(mv.turn);
+                // The arc is drawn in by the inset; the straight after it
+                // makes up the inset and the calibrated lag.
+                (cells - 1) * cell + self.cfg.turn_inset_um as u64 + self.cfg.turn_lag_um as u64
             }
-            (Rel::Back, Place::Edge) => {
+            (turn, Place::Edge) => {
+                // In place: to the centre (aligned on a front wall), pivot,
+                // and out again.
                 self.queue_stop();
-                self.queue_pivot(Rel::Back);
+                self.queue_pivot(turn);
                 cell / 2 + (cells - 1) * cell
             }
             (turn, Place::Centre) => {
@@ -597,9 +627,12 @@ impl<'t> Firmware<'t> {
         self.place = Place::Centre;
     }
 
-    /// A continuous 90° turn at the current speed to the next cell's edge.
-    fn queue_arc(&mut self, turn: Rel, decide: bool) {
+    /// A continuous 90° turn at the current speed, to (nearly) the next
+    /// cell's edge: its radius is drawn in by the calibrated inset.
+    fn queue_arc(&mut self, turn: Rel) {
         let (r1, r2) = turn_radii(&self.cfg);
+        let inset = self.cfg.turn_inset_um as u64;
+        let (r1, r2) = (r1.saturating_sub(inset), r2.saturating_sub(inset));
         let (inner, outer) = (
             self.steps(quarter_circle(r1)).max(1),
             self.steps(quarter_circle(r2)).max(1),
@@ -633,7 +666,7 @@ impl<'t> Firmware<'t> {
         };
         self.push(Segment {
             legs,
-            decide,
+            decide: false,
             straight: false,
             align: false,
         });
@@ -697,7 +730,12 @@ impl<'t> Firmware<'t> {
                     self.aligned = false;
                 }
                 self.current[m] = Some(seg);
-                let counts = self.drives[m].begin(seg.legs[m], self.table());
+                if !seg.straight {
+                    // A posture correction belongs to the straight it was for.
+                    self.drives[m].cancel_correction();
+                }
+                let (_, turn) = self.cruise();
+                let counts = self.drives[m].begin(seg.legs[m], self.table(), turn);
                 hw.arm(motor, Some(counts));
             }
             None => {
@@ -730,32 +768,51 @@ impl<'t> Firmware<'t> {
             return;
         }
         let [l, dl, f, dr, r] = self.levels;
-        let diagonals = f & FRONT_WALL == 0;
+        // The diagonals see a front wall only once it is near (at the last
+        // part of the cell that it closes).
+        let diagonals = f & FRONT_EDGE == 0;
         let close_l = diagonals && dl & DIAG_CLOSE != 0;
         let close_r = diagonals && dr & DIAG_CLOSE != 0;
         let steer_right = close_l || (r == SIDE_FAR && l != SIDE_FAR);
         let steer_left = close_r || (l == SIDE_FAR && r != SIDE_FAR);
-        if self.since_skip < self.cfg.posture_gap {
+        // The receivers are noisy: a correction needs the same request in
+        // DEBOUNCE samples in a row.
+        let want: i8 = match (steer_left, steer_right) {
+            (true, false) => -1,
+            (false, true) => 1,
+            _ => 0,
+        };
+        if want != 0 && want == self.request.0 {
+            self.request.1 = self.request.1.saturating_add(1);
+        } else {
+            self.request = (want, 1);
+        }
+        if want == 0 || self.request.1 < DEBOUNCE || self.since_skip < self.cfg.posture_gap {
             return;
         }
-        let motor = match (steer_left, steer_right) {
-            (true, false) => Motor::Left,
-            (false, true) => Motor::Right,
-            _ => return,
-        };
+        let motor = if want < 0 { Motor::Left } else { Motor::Right };
         let m = motor as usize;
-        // Faster than the search, a skipped step would jolt the rotor out
-        // of step: lag one step over several intervals instead.
+        // The thesis skips a whole step. Faster than the search speed a
+        // skipped pulse would jolt the rotor out of step, so the step is
+        // dropped smoothly: eight intervals each 1/8 longer, one step fewer,
+        // only while cruising (so that the leg still ends on time and both
+        // wheels start their next legs together).
         let fast =
             self.drives[m].counts_now(self.table()) < self.cfg.timer_hz / self.cfg.search_speed;
-        if fast {
-            if self.drives[m].lag_one_step() {
-                self.since_skip = 0;
+        let done = if fast {
+            let d = &mut self.drives[m];
+            let lagged = d.cruising(8) && d.lag(8);
+            if lagged {
+                d.set_remaining(d.remaining() - 1);
             }
-        } else if self.drives[m].skip_next() {
+            lagged
+        } else {
+            self.drives[m].skip_next()
+        };
+        if done {
             self.since_skip = 0;
-            // A skip shortens the centre's travel by half a step: every
-            // second one, both legs get a step more.
+            // One step fewer shortens the centre's travel by half a step:
+            // every second one, both legs get a step more.
             self.half_steps_owed += 1;
             if self.half_steps_owed == 2 {
                 self.half_steps_owed = 0;
@@ -772,7 +829,7 @@ impl<'t> Firmware<'t> {
     /// the next cell edge is then known, and the legs' remaining steps are
     /// set to it (within 15 mm).
     fn align_on_wall_edges(&mut self) {
-        if !self.both(|s| s.straight) {
+        if !self.both(|s| s.straight && !s.align) {
             return;
         }
         let seen = |codes: &[u8; SENSORS], i: usize| codes[i] != SIDE_NONE;
@@ -801,7 +858,9 @@ impl<'t> Firmware<'t> {
         }
         let shift = (error + error.signum() * step / 2) / step;
         for d in &mut self.drives {
-            let r = d.remaining() as i64 + shift;
+            // Never so short that the leg cannot slow down in time.
+            let least = d.braking_steps() as i64 + 1;
+            let r = (d.remaining() as i64 + shift).max(least.min(d.remaining() as i64));
             d.set_remaining(r.max(1) as u32);
         }
     }
@@ -839,6 +898,10 @@ mod tests {
         fast_top_speed: 2000,
         fast_turn_speed: 600,
         pivot_speed: 300,
+        turn_inset_um: 0,
+        turn_lag_um: 0,
+        search_continuous_turns: true,
+        fast_continuous_turns: true,
         align_um: 26_000,
         edge_at_front_um: 16_000,
         edge_at_wall_end_um: 39_000,

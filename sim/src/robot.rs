@@ -121,6 +121,16 @@ pub struct FirmwareParams {
     pub fast_turn_speed: u32,
     /// Pivot peak wheel speed, steps/s.
     pub pivot_speed: u32,
+    /// Turn calibration: the arc drawn in by this much, mm (the twin's
+    /// open-floor arc ends this far outside its line).
+    pub turn_inset_mm: f64,
+    /// Turn calibration: the straight after an arc this much longer, mm
+    /// (the arc ends this far behind).
+    pub turn_lag_mm: f64,
+    /// Continuous 90° turns in the search (false: stop, pivot, go).
+    pub search_continuous_turns: bool,
+    /// Continuous 90° turns in fast runs.
+    pub fast_continuous_turns: bool,
     /// Fewest steps between two posture corrections.
     pub posture_gap: u16,
     /// Time kept in hand to start a fast run, s.
@@ -194,6 +204,10 @@ impl Robot {
             fast_top_speed: f.fast_top_speed,
             fast_turn_speed: f.fast_turn_speed,
             pivot_speed: f.pivot_speed,
+            turn_inset_um: (f.turn_inset_mm.max(0.0) * 1000.0).round() as u32,
+            turn_lag_um: (f.turn_lag_mm.max(0.0) * 1000.0).round() as u32,
+            search_continuous_turns: f.search_continuous_turns,
+            fast_continuous_turns: f.fast_continuous_turns,
             align_um: (align_mm * 1000.0).round() as u32,
             edge_at_front_um: (edge_mm * 1000.0).round() as u32,
             edge_at_wall_end_um: ((side_ahead - wall_mm / 2.0) * 1000.0).round().max(0.0) as u32,

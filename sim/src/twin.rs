@@ -147,10 +147,11 @@ impl Judge {
     }
 }
 
-/// The cells a fast run's plan drives, the start first.
-fn planned_cells(fw: &Firmware) -> Vec<Cell> {
-    let mut probe = fw.brain().clone();
-    let limits = *fw.limits();
+/// The cells a fast run's plan drives, the start first, planned on a copy
+/// of the brain as it stood before the run.
+fn planned_cells(brain: &firmware_core::Brain, limits: &firmware_core::MotionLimits) -> Vec<Cell> {
+    let mut probe = brain.clone();
+    let limits = *limits;
     let mut cells = vec![probe.position()];
     if probe.plan_fast_run(RouteKind::LeastTime, &limits).is_none() {
         return cells;
@@ -250,6 +251,8 @@ pub fn run(loaded: &Loaded) -> Result<TwinReport, TwinError> {
     let mut plan: Option<(Vec<Cell>, Vec<Cell>)> = None;
     let mut last_state = fw.state();
     let mut last_lost = 0;
+    let mut history = std::collections::VecDeque::new();
+    let mut before_fast: Option<firmware_core::Brain> = None;
 
     while fw.state() != RunState::Done && report.failure.is_none() {
         let end = hw.now - hw.now % phys_ticks + phys_ticks;
@@ -381,9 +384,26 @@ pub fn run(loaded: &Loaded) -> Result<TwinReport, TwinError> {
         // Lost: a decision is taken on entering the cell the brain was in,
         // which the mouse should then be entering.
         let now_believed = (fw.brain().position(), fw.brain().heading());
-        if fw.state() == RunState::Search && now_believed != believed {
-            let (cell, heading) = believed;
+        // In a fast run the brain has planned a move ahead: the mouse is
+        // entering the cell it believed in two decisions ago.
+        if fw.state() != last_state {
+            history.clear();
+        }
+        if matches!(fw.state(), RunState::Search | RunState::FastRun) && now_believed != believed {
+            history.push_back(believed);
             believed = now_believed;
+            let back = if fw.state() == RunState::FastRun {
+                2
+            } else {
+                1
+            };
+            let entering = (history.len() >= back).then(|| history[history.len() - back]);
+            if history.len() > 2 {
+                history.pop_front();
+            }
+            let Some((cell, heading)) = entering else {
+                continue;
+            };
             let edge = cell_pose(cell, heading).apply((-CELL_M / 2.0, 0.0));
             let off = ((p.x - edge.0).powi(2) + (p.y - edge.1).powi(2)).sqrt();
             if std::env::var_os("TWIN_DEBUG").is_some() {
@@ -421,12 +441,20 @@ pub fn run(loaded: &Loaded) -> Result<TwinReport, TwinError> {
         }
 
         // Fast-run plan against the cells driven.
+        if fw.state() == RunState::Homing {
+            before_fast = Some(fw.brain().clone());
+        }
         if fw.state() != last_state {
             if fw.state() == RunState::FastRun {
-                plan = Some((planned_cells(&fw), Vec::new()));
+                if let Some(before) = &before_fast {
+                    plan = Some((planned_cells(before, fw.limits()), Vec::new()));
+                }
             }
             if last_state == RunState::FastRun {
                 if let Some((want, got)) = plan.take() {
+                    if std::env::var_os("TWIN_DEBUG").is_some() && want != got {
+                        eprintln!("planned {want:?}\ndriven  {got:?}");
+                    }
                     let followed = report.fast_path_followed.unwrap_or(true) && want == got;
                     report.fast_path_followed = Some(followed);
                 }
