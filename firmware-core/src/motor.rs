@@ -219,14 +219,14 @@ impl Drive {
 
     fn counts(&mut self, table: &AccelTable) -> u32 {
         let mut c = table.count(self.index) as u64;
-        if let Some(leg) = self.leg {
-            if let Profile::Scaled { num, den, ramp } = leg.profile {
-                // Step k (1-based) of the leg is the one this count times.
-                let k = (leg.steps - self.remaining + 1) as u64;
-                let (num, den, ramp) = (num as u64, den.max(1) as u64, ramp.max(1) as u64);
-                let edge = k.min(leg.steps as u64 + 1 - k).min(ramp);
-                c = c * (den * ramp + (num.saturating_sub(den)) * edge) / (den * ramp);
-            }
+        if let Some(leg) = self.leg
+            && let Profile::Scaled { num, den, ramp } = leg.profile
+        {
+            // Step k (1-based) of the leg is the one this count times.
+            let k = (leg.steps - self.remaining + 1) as u64;
+            let (num, den, ramp) = (num as u64, den.max(1) as u64, ramp.max(1) as u64);
+            let edge = k.min(leg.steps as u64 + 1 - k).min(ramp);
+            c = c * (den * ramp + (num.saturating_sub(den)) * edge) / (den * ramp);
         }
         if self.stretch > 0 {
             self.stretch -= 1;

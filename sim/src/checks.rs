@@ -340,6 +340,99 @@ pub fn firmware_ramps(robot: &Robot) -> Vec<StepTrain> {
     .collect()
 }
 
+/// Where a continuous 90° turn at search speed ends against its
+/// kinematic end, in the frame of the exit heading.
+#[derive(Clone, Debug, Serialize)]
+pub struct ArcOffset {
+    /// Outside the turn (positive) or inside, mm.
+    pub outside_mm: f64,
+    /// Behind (positive) or ahead of the kinematic pose, mm.
+    pub behind_mm: f64,
+    /// Heading short of the kinematic one, degrees.
+    pub under_deg: f64,
+}
+
+/// A straight cell at search speed, the firmware's uncalibrated right arc
+/// (outer wheel at speed, inner eased in and out), and straight on: the
+/// body against the pulses' kinematic pose 0.25 s after the arc.
+pub fn arc_offset(robot: &Robot) -> ArcOffset {
+    let cfg = robot.firmware_config(180, 12.0, 1, 900.0);
+    let step = robot.step_m();
+    let rate = cfg.search_speed as f64;
+    let beta = cfg.search_accel as f64;
+    let (half_cell, half_track) = (0.09, robot.track_mm / 2000.0);
+    let quarter = |r: f64| (std::f64::consts::FRAC_PI_2 * r / step).round() as usize;
+    let (outer, inner) = (
+        quarter(half_cell + half_track),
+        quarter(half_cell - half_track),
+    );
+    let ramp = (inner / 5).max(1);
+    let scale = (outer - ramp + 1) as f64 / (inner - ramp + 1) as f64;
+    let mut left = Vec::new();
+    let mut right = Vec::new();
+    let n_ramp = (rate * rate / (2.0 * beta)) as usize;
+    let mut t = 0.0;
+    for n in 1..=n_ramp {
+        t = (2.0 * n as f64 / beta).sqrt();
+        left.push(t);
+        right.push(t);
+    }
+    let cell_steps = (0.18 / step).round() as usize;
+    for _ in 0..cell_steps {
+        t += 1.0 / rate;
+        left.push(t);
+        right.push(t);
+    }
+    let (mut tl, mut tr) = (t, t);
+    for _ in 0..outer {
+        tl += 1.0 / rate;
+        left.push(tl);
+    }
+    for k in 1..=inner {
+        let edge = k.min(inner + 1 - k).min(ramp) as f64;
+        tr += (1.0 + (scale - 1.0) * edge / ramp as f64) / rate;
+        right.push(tr);
+    }
+    let mut t = tl.max(tr);
+    let end = t + 0.25;
+    for _ in 0..2 * cell_steps {
+        t += 1.0 / rate;
+        left.push(t);
+        right.push(t);
+    }
+    // The pulses' kinematic pose at `end`.
+    let b = robot.track_mm / 1000.0;
+    let mut ev: Vec<(f64, f64)> = left
+        .iter()
+        .map(|&t| (t, -step / b))
+        .chain(right.iter().map(|&t| (t, step / b)))
+        .filter(|&(t, _)| t <= end)
+        .collect();
+    ev.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let (mut x, mut y, mut th) = (0.0f64, 0.0f64, 0.0f64);
+    for (_, dth) in ev {
+        th += dth / 2.0;
+        x += step / 2.0 * th.cos();
+        y += step / 2.0 * th.sin();
+        th += dth / 2.0;
+    }
+    let train = |v: Vec<f64>| Box::new(v.into_iter()) as Train;
+    let mut rig = Rig::new(robot, train(left), train(right));
+    while rig.t < end - 1e-9 {
+        rig.step();
+    }
+    let p = rig.mouse.world.pose();
+    let (s, c) = th.sin_cos();
+    let (dx, dy) = (p.x - x, p.y - y);
+    ArcOffset {
+        // A right turn: outside is to the left of the exit heading.
+        outside_mm: (-s * dx + c * dy) * 1000.0,
+        behind_mm: -(c * dx + s * dy) * 1000.0,
+        // A right turn: short means the heading stayed above the target.
+        under_deg: (p.heading - th).to_degrees(),
+    }
+}
+
 /// All four checks' results.
 #[derive(Clone, Debug, Serialize)]
 pub struct Validation {
@@ -351,6 +444,8 @@ pub struct Validation {
     pub launches: Vec<Launch>,
     /// Step trains beyond the motor and the firmware's own.
     pub step_trains: Vec<StepTrain>,
+    /// Where a search-speed arc ends: the firmware's turn calibration.
+    pub arc: ArcOffset,
 }
 
 impl Validation {
@@ -368,7 +463,7 @@ impl Validation {
                 ));
             }
         }
-        if !((self.lateral.onset_mu_g - 1.0).abs() <= 0.1) {
+        if (self.lateral.onset_mu_g - 1.0).abs() > 0.1 || self.lateral.onset_mu_g.is_nan() {
             out.push(format!(
                 "lateral slip began at {:.3} μ·g, not within 10 % of μ·g",
                 self.lateral.onset_mu_g
@@ -414,5 +509,6 @@ pub fn validate(robot: &Robot) -> Validation {
             .map(|&g| launch(robot, g))
             .collect(),
         step_trains,
+        arc: arc_offset(robot),
     }
 }

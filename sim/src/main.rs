@@ -65,6 +65,10 @@ enum Command {
         /// Print the report as JSON.
         #[arg(long)]
         json: bool,
+        /// At each decision, print where the mouse is against where the
+        /// firmware believes it is (standard error).
+        #[arg(long)]
+        trace: bool,
     },
     /// Check a robot's physics against first principles (turn radius,
     /// lateral and longitudinal slip, lost steps).
@@ -220,7 +224,8 @@ fn run(cli: Cli) -> Result<ExitCode> {
             headless: _,
             maze,
             json,
-        } => run_cmd(&load_scene(scene.as_deref(), maze.as_deref())?, json),
+            trace,
+        } => run_cmd(&load_scene(scene.as_deref(), maze.as_deref())?, json, trace),
         Command::Validate { robot, json } => validate_cmd(robot.as_deref(), json),
         Command::Bench {
             command: BenchCommand::Realtime { scene },
@@ -550,8 +555,8 @@ fn load_scene(path: Option<&Path>, maze: Option<&Path>) -> Result<scene::Loaded>
     Ok(loaded)
 }
 
-fn run_cmd(loaded: &scene::Loaded, json: bool) -> Result<ExitCode> {
-    let r = twin::run(loaded)?;
+fn run_cmd(loaded: &scene::Loaded, json: bool, trace: bool) -> Result<ExitCode> {
+    let r = twin::run_with(loaded, twin::Options { trace })?;
     if json {
         println!("{}", serde_json::to_string_pretty(&r)?);
     } else {
@@ -672,6 +677,14 @@ fn validate_cmd(path: Option<&Path>, json: bool) -> Result<ExitCode> {
         for s in &v.step_trains {
             println!("4. {}: {} steps lost", s.name, s.lost_steps);
         }
+        println!(
+            "turn calibration: a search-speed arc ends {:.1} mm outside and {:.1} mm behind its kinematic end, {:.2}° short (robot file: turn_inset_mm {}, turn_lag_mm {})",
+            v.arc.outside_mm,
+            v.arc.behind_mm,
+            v.arc.under_deg,
+            robot.firmware.turn_inset_mm,
+            robot.firmware.turn_lag_mm
+        );
         for f in &failures {
             println!("FAILED: {f}");
         }

@@ -282,7 +282,7 @@ impl Robot {
                 "(steps/s, mN·m) points from 0 steps/s with rising speeds".into(),
             ));
         }
-        if po.iter().any(|p| !(p.1 >= 0.0)) {
+        if po.iter().any(|p| p.1.is_nan() || p.1 < 0.0) {
             return Err(("pull_out", "torques of zero or more".into()));
         }
         if self.timer_hz == 0 {
@@ -307,7 +307,7 @@ impl Robot {
                     ),
                 ));
             }
-            if !(s.range_mm >= t[0]) {
+            if s.range_mm.is_nan() || s.range_mm < t[0] {
                 return Err((
                     "range_mm",
                     format!("a range of at least {} mm for {}", t[0], s.name),

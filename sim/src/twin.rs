@@ -136,14 +136,18 @@ struct Judge {
     heading_q: i64,
     current: Option<RunReport>,
     runs: Vec<RunReport>,
-    lateral_window: Vec<f64>,
+    lateral_window: std::collections::VecDeque<f64>,
     contacts: u32,
     lost_at_start: u64,
 }
 
 impl Judge {
-    fn quarter(heading: f64) -> i64 {
-        (heading / std::f64::consts::FRAC_PI_2).round() as i64
+    /// The quarter (0..4) the heading is within 30° of, if any: a turn
+    /// counts once the mouse has come within 30° of its new heading.
+    fn quarter(heading: f64) -> Option<i64> {
+        let q = heading / std::f64::consts::FRAC_PI_2;
+        let r = q.round();
+        ((q - r).abs() < 1.0 / 3.0).then(|| (r as i64).rem_euclid(4))
     }
 }
 
@@ -170,8 +174,21 @@ fn planned_cells(brain: &firmware_core::Brain, limits: &firmware_core::MotionLim
     cells
 }
 
+/// How to run the twin.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Options {
+    /// Print, at each decision, where the mouse is against where the
+    /// firmware believes it is (to standard error).
+    pub trace: bool,
+}
+
 /// Runs the scene's competition in the physics twin.
 pub fn run(loaded: &Loaded) -> Result<TwinReport, TwinError> {
+    run_with(loaded, Options::default())
+}
+
+/// [`run`] with options.
+pub fn run_with(loaded: &Loaded, options: Options) -> Result<TwinReport, TwinError> {
     let (file, robot, scene) = (&loaded.maze, &loaded.robot, &loaded.scene);
     if let Some(c) = file.maze.cells().find(|&c| !file.maze.is_fully_known(c)) {
         return Err(TwinError::Maze(format!(
@@ -209,7 +226,7 @@ pub fn run(loaded: &Loaded) -> Result<TwinReport, TwinError> {
 
     let mut judge = Judge {
         cell: Some(file.start),
-        heading_q: Judge::quarter(pose.heading),
+        heading_q: Judge::quarter(pose.heading).unwrap_or(0),
         ..Judge::default()
     };
     let mut report = TwinReport {
@@ -250,7 +267,6 @@ pub fn run(loaded: &Loaded) -> Result<TwinReport, TwinError> {
     let mut believed = (fw.brain().position(), fw.brain().heading());
     let mut plan: Option<(Vec<Cell>, Vec<Cell>)> = None;
     let mut last_state = fw.state();
-    let mut last_lost = 0;
     let mut history = std::collections::VecDeque::new();
     let mut before_fast: Option<firmware_core::Brain> = None;
 
@@ -287,64 +303,15 @@ pub fn run(loaded: &Loaded) -> Result<TwinReport, TwinError> {
         step_index += 1;
         let t = end as f64 / f as f64;
         let p = hw.mouse.world.pose();
-        if step_index % (scene.physics_hz as u64 / 100).max(1) == 0 {
+        if step_index.is_multiple_of((scene.physics_hz as u64 / 100).max(1)) {
             report.trajectory.push(p);
-            if let Some(from) = std::env::var("TWIN_TRACE")
-                .ok()
-                .and_then(|v| v.parse::<f64>().ok())
-            {
-                if t >= from && step_index % 50 == 0 {
-                    eprintln!(
-                        "t={t:.2} x={:.4} y={:.4} h={:.1}° {:?} touching={}",
-                        p.x,
-                        p.y,
-                        p.heading.to_degrees(),
-                        fw.state(),
-                        hw.mouse.world.touching()
-                    );
-                }
-            }
         }
 
-        if let Some((a, b)) = std::env::var("TWIN_WINDOW").ok().and_then(|v| {
-            v.split_once(',')
-                .map(|(a, b)| (a.parse::<f64>().unwrap(), b.parse::<f64>().unwrap()))
-        }) {
-            if t >= a && t <= b && step_index % 5 == 0 {
-                let r = hw.mouse.rotors();
-                eprintln!(
-                    "t={t:.3} x={:.4} y={:.4} h={:.2} wl={:.3} wr={:.3} slip={:.3},{:.3} slid={:.5},{:.5} lat={:.2}",
-                    p.x,
-                    p.y,
-                    p.heading.to_degrees(),
-                    r[0].speed * 0.025,
-                    r[1].speed * 0.025,
-                    sample.slip[0],
-                    sample.slip[1],
-                    sample.slid[0],
-                    sample.slid[1],
-                    sample.lateral
-                );
-            }
-        }
-        if std::env::var_os("TWIN_LOST").is_some() && hw.mouse.lost_steps() != last_lost {
-            last_lost = hw.mouse.lost_steps();
-            let r = hw.mouse.rotors();
-            eprintln!(
-                "t={t:.3} lost={last_lost} x={:.3} y={:.3} h={:.1} speeds {:.1} {:.1} rad/s {:?}",
-                p.x,
-                p.y,
-                p.heading.to_degrees(),
-                r[0].speed,
-                r[1].speed,
-                fw.state()
-            );
-        }
         // Acceleration over μ·g, as a 10 ms mean.
         let window = (scene.physics_hz / 100.0).round().max(1.0) as usize;
-        judge.lateral_window.push(sample.lateral);
+        judge.lateral_window.push_back(sample.lateral);
         if judge.lateral_window.len() > window {
-            judge.lateral_window.remove(0);
+            judge.lateral_window.pop_front();
         }
         let lateral =
             (judge.lateral_window.iter().sum::<f64>() / judge.lateral_window.len() as f64).abs()
@@ -406,7 +373,7 @@ pub fn run(loaded: &Loaded) -> Result<TwinReport, TwinError> {
             };
             let edge = cell_pose(cell, heading).apply((-CELL_M / 2.0, 0.0));
             let off = ((p.x - edge.0).powi(2) + (p.y - edge.1).powi(2)).sqrt();
-            if std::env::var_os("TWIN_DEBUG").is_some() {
+            if options.trace {
                 let (s, c) = p.heading.sin_cos();
                 let along = (p.x - edge.0) * c + (p.y - edge.1) * s;
                 let across = -(p.x - edge.0) * s + (p.y - edge.1) * c;
@@ -445,19 +412,19 @@ pub fn run(loaded: &Loaded) -> Result<TwinReport, TwinError> {
             before_fast = Some(fw.brain().clone());
         }
         if fw.state() != last_state {
-            if fw.state() == RunState::FastRun {
-                if let Some(before) = &before_fast {
-                    plan = Some((planned_cells(before, fw.limits()), Vec::new()));
-                }
+            if fw.state() == RunState::FastRun
+                && let Some(before) = &before_fast
+            {
+                plan = Some((planned_cells(before, fw.limits()), Vec::new()));
             }
-            if last_state == RunState::FastRun {
-                if let Some((want, got)) = plan.take() {
-                    if std::env::var_os("TWIN_DEBUG").is_some() && want != got {
-                        eprintln!("planned {want:?}\ndriven  {got:?}");
-                    }
-                    let followed = report.fast_path_followed.unwrap_or(true) && want == got;
-                    report.fast_path_followed = Some(followed);
+            if last_state == RunState::FastRun
+                && let Some((want, got)) = plan.take()
+            {
+                if options.trace && want != got {
+                    eprintln!("planned {want:?}\ndriven  {got:?}");
                 }
+                let followed = report.fast_path_followed.unwrap_or(true) && want == got;
+                report.fast_path_followed = Some(followed);
             }
             last_state = fw.state();
         }
@@ -505,9 +472,10 @@ pub fn run(loaded: &Loaded) -> Result<TwinReport, TwinError> {
             }
             judge.cell = cell;
         }
-        let q = Judge::quarter(p.heading);
+        let q = Judge::quarter(p.heading).unwrap_or(judge.heading_q);
+        let d = (q - judge.heading_q).rem_euclid(4);
         if let Some(run) = &mut judge.current {
-            run.turns += (q - judge.heading_q).unsigned_abs() as u32;
+            run.turns += d.min(4 - d) as u32;
             run.peak_slip_m_s = run.peak_slip_m_s.max(slip);
             run.peak_lateral_mu_g = run.peak_lateral_mu_g.max(lateral);
         }

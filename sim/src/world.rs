@@ -111,15 +111,19 @@ impl World {
         physics.integration_parameters.dt = dt as Real;
         physics.integration_parameters.length_unit = 0.1;
         if let Some(file) = maze {
+            // One compound collider: the broad phase then tracks two
+            // colliders, and parry's own tree finds the boxes.
             let ground = physics.insert_body(RigidBodyBuilder::fixed());
-            for (x, y, hx, hy) in wall_boxes(file) {
-                physics.insert_collider(
-                    ColliderBuilder::cuboid(hx as Real, hy as Real)
-                        .translation(v2(x, y))
-                        .friction(0.3),
-                    Some(ground),
-                );
-            }
+            let boxes = wall_boxes(file)
+                .into_iter()
+                .map(|(x, y, hx, hy)| {
+                    (
+                        Pose2::from_translation(v2(x, y)),
+                        SharedShape::cuboid(hx as Real, hy as Real),
+                    )
+                })
+                .collect();
+            physics.insert_collider(ColliderBuilder::compound(boxes).friction(0.3), Some(ground));
         }
         let com = robot.com_ahead_mm / 1000.0;
         let points = robot

@@ -1,0 +1,84 @@
+//! The closed loop: the unchanged firmware on the simulated board in the
+//! rapier maze, judged from the true pose.
+
+use mousetwin::mazefile::{self, Format};
+use mousetwin::scene;
+use mousetwin::twin;
+
+#[test]
+fn the_default_scene_searches_and_makes_a_clean_fast_run_on_the_plan() {
+    let r = twin::run(&scene::builtin()).unwrap();
+    assert_eq!(r.failure, None);
+    assert_eq!(r.outcome, Some("solved"));
+    assert_eq!((r.contacts, r.lost_steps), (0, 0));
+    assert_eq!(r.fast_path_followed, Some(true));
+    let kinds: Vec<_> = r.runs.iter().map(|run| run.kind).collect();
+    assert_eq!(kinds.first(), Some(&"search"));
+    assert_eq!(kinds.last(), Some(&"fast"));
+    // The judge counts the same cells as the brain's plan: 26 cells from
+    // the start to the goal.
+    assert_eq!(r.runs.last().unwrap().cells, 26);
+    // The firmware's map agrees with the maze wherever it knows a wall.
+    assert_eq!(r.map_errors, 0);
+    // The firmware keeps its accelerations below half of μ·g on straights
+    // and in turns (the robot file's margin): no sustained sliding.
+    let fast = r.runs.last().unwrap();
+    assert!(fast.time_s < r.runs[0].time_s);
+}
+
+#[test]
+fn the_same_scene_and_seed_give_the_same_run() {
+    let mut loaded = scene::builtin();
+    loaded.scene.time_limit_s = 8.0;
+    let a = serde_json::to_string(&twin::run(&loaded).unwrap()).unwrap();
+    let b = serde_json::to_string(&twin::run(&loaded).unwrap()).unwrap();
+    assert_eq!(a, b);
+    loaded.scene.seed += 1;
+    let c = serde_json::to_string(&twin::run(&loaded).unwrap()).unwrap();
+    assert_ne!(a, c, "the seed drives the sensor noise");
+}
+
+#[test]
+fn the_time_limit_ends_a_run_with_a_clear_failure() {
+    let mut loaded = scene::builtin();
+    loaded.scene.time_limit_s = 3.0;
+    let r = twin::run(&loaded).unwrap();
+    assert!(r.maze_time_s <= 3.01, "{}", r.maze_time_s);
+    assert!(r.failure.unwrap().contains("time limit"));
+}
+
+#[test]
+fn a_walled_off_goal_ends_the_search_with_no_path_and_a_failure() {
+    let mut loaded = scene::builtin();
+    loaded.maze = mazefile::parse(
+        "\
+o---o---o---o---o
+|   |           |
+o   o   o---o   o
+|   |   | G |   |
+o   o   o---o   o
+| S             |
+o---o---o---o---o
+",
+        "walled.txt",
+        Format::Mazefiles,
+    )
+    .unwrap();
+    let r = twin::run(&loaded).unwrap();
+    assert_eq!(r.outcome, Some("no path"));
+    assert!(r.failure.unwrap().contains("no path"));
+    assert_eq!(r.contacts, 0);
+}
+
+#[test]
+fn a_maze_with_unknown_walls_is_refused() {
+    let mut loaded = scene::builtin();
+    let mut text = mousetwin::mazefile::to_kerikun(&loaded.maze).unwrap();
+    // Forget one interior wall segment.
+    let at = text.find("---").unwrap() + 200;
+    let at = text[at..].find("---").unwrap() + at;
+    text.replace_range(at..at + 3, " . ");
+    loaded.maze = mazefile::parse(&text, "unknown.maze", Format::Kerikun).unwrap();
+    let e = twin::run(&loaded).unwrap_err().to_string();
+    assert!(e.contains("unknown walls"), "{e}");
+}

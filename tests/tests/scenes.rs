@@ -1,0 +1,114 @@
+//! Scene and robot files: the shipped ones load, bad ones get errors that
+//! name the file, the line and what was expected.
+
+use std::path::Path;
+
+use mousetwin::robot::Robot;
+use mousetwin::scene::{self, Scene};
+
+#[test]
+fn the_default_scene_on_disk_is_the_built_in_one() {
+    let disk = scene::load(&mousetwin_tests::repo_root().join("scenes/default.ron")).unwrap();
+    let builtin = scene::builtin();
+    assert_eq!(disk.scene, builtin.scene);
+    assert_eq!(disk.robot, builtin.robot);
+    assert_eq!(disk.maze.maze, builtin.maze.maze);
+    assert_eq!(disk.strategy, builtin.strategy);
+}
+
+#[test]
+fn every_shipped_robot_and_scene_loads() {
+    let root = mousetwin_tests::repo_root().join("scenes");
+    let mut n = 0;
+    for entry in std::fs::read_dir(&root).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "ron") {
+            scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
+            n += 1;
+        }
+    }
+    for entry in std::fs::read_dir(root.join("robots")).unwrap() {
+        let path = entry.unwrap().path();
+        Robot::read(&path).unwrap_or_else(|e| panic!("{e}"));
+        n += 1;
+    }
+    assert!(n >= 2);
+}
+
+const SCENE: &str = include_str!("../../scenes/default.ron");
+const ROBOT: &str = include_str!("../../scenes/robots/thesis-stepper.ron");
+
+#[test]
+fn a_syntax_error_names_file_line_and_column() {
+    let text = SCENE.replace("seed: 2013,", "seed: 2013");
+    let e = Scene::parse(Path::new("s.ron"), &text)
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("s.ron:"), "{e}");
+    let line: usize = e.split(':').nth(1).unwrap().parse().unwrap();
+    let want = text
+        .lines()
+        .position(|l| l.contains("time_limit_s:"))
+        .unwrap()
+        + 1;
+    assert_eq!(line, want, "{e}");
+}
+
+#[test]
+fn a_missing_field_is_named() {
+    let text: String = SCENE
+        .lines()
+        .filter(|l| !l.trim_start().starts_with("fast_runs"))
+        .collect::<Vec<_>>()
+        .join("\n");
+    let e = Scene::parse(Path::new("s.ron"), &text)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("fast_runs"), "{e}");
+}
+
+#[test]
+fn an_unknown_algorithm_lists_the_known_ones_at_its_line() {
+    let text = SCENE.replace("\"optimal\"", "\"astar\"");
+    let e = Scene::parse(Path::new("s.ron"), &text)
+        .unwrap_err()
+        .to_string();
+    let want = text.lines().position(|l| l.contains("algorithm:")).unwrap() + 1;
+    assert!(
+        e.starts_with(&format!("s.ron:{want}: field `algorithm`")),
+        "{e}"
+    );
+    assert!(e.contains("flood-frl"), "{e}");
+}
+
+#[test]
+fn an_impossible_robot_value_is_named_with_what_was_expected() {
+    for (from, to, field) in [
+        ("mass_kg: 0.40", "mass_kg: -1.0", "mass_kg"),
+        ("tyre_mu: 0.7", "tyre_mu: 0.0", "tyre_mu"),
+        ("fast_accel: 4000", "fast_accel: 12000", "firmware"),
+        (
+            "wheel_load_share: 0.95",
+            "wheel_load_share: 1.5",
+            "wheel_load_share",
+        ),
+    ] {
+        assert!(ROBOT.contains(from), "{from}");
+        let text = ROBOT.replace(from, to);
+        let e = Robot::parse(Path::new("r.ron"), &text)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(&format!("field `{field}`: expected")), "{e}");
+    }
+}
+
+#[test]
+fn a_missing_maze_file_is_reported_with_its_path() {
+    let dir = std::env::temp_dir().join(format!("mousetwin-scene-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("robots")).unwrap();
+    std::fs::write(dir.join("robots/thesis-stepper.ron"), ROBOT).unwrap();
+    std::fs::write(dir.join("s.ron"), SCENE).unwrap();
+    let e = scene::load(&dir.join("s.ron")).unwrap_err().to_string();
+    assert!(e.contains("twin-2013.txt"), "{e}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
