@@ -70,6 +70,9 @@ pub struct Config {
     pub fast_top_speed: u32,
     /// Fast-run speed of the outer wheel in turns, steps/s.
     pub fast_turn_speed: u32,
+    /// Straight before and after a continuous turn's arc, µm: the arc's
+    /// radius is half a cell less this.
+    pub turn_straight_um: u32,
     /// Turn calibration: the arc's radius is made this much smaller, µm,
     /// so that it does not end outside its line (the tyres' lateral give
     /// and the yaw lag carry the mouse out; thesis §4.3: "the real K
@@ -236,8 +239,9 @@ pub struct Firmware<'t> {
 
 /// Inner and outer wheel radii of a continuous 90° turn, µm.
 fn turn_radii(cfg: &Config) -> (u64, u64) {
-    let (half_cell, half_track) = (cfg.cell_mm as u64 * 500, cfg.track_um as u64 / 2);
-    (half_cell - half_track, half_cell + half_track)
+    let radius = (cfg.cell_mm as u64 * 500).saturating_sub(cfg.turn_straight_um as u64);
+    let half_track = cfg.track_um as u64 / 2;
+    (radius.saturating_sub(half_track), radius + half_track)
 }
 
 /// A quarter of the circumference of radius `r_um`, µm (π ≈ 355/113).
@@ -568,10 +572,20 @@ impl<'t> Firmware<'t> {
         let mut straight_um = match (mv.turn, self.place) {
             (Rel::Front, Place::Edge) => cells * cell,
             (Rel::Left | Rel::Right, Place::Edge) if self.continuous_turns() => {
+                // A short straight, the arc, and the same straight out: on
+                // the straights the walls can fix the position.
+                let (_, speed) = self.cruise();
+                let lead = self.cfg.turn_straight_um as u64;
+                if lead > 0 {
+                    self.queue_straight(lead, speed, speed, false, false);
+                }
                 self.queue_arc(mv.turn);
                 // The arc is drawn in by the inset; the straight after it
                 // makes up the inset and the calibrated lag.
-                (cells - 1) * cell + self.cfg.turn_inset_um as u64 + self.cfg.turn_lag_um as u64
+                (cells - 1) * cell
+                    + lead
+                    + self.cfg.turn_inset_um as u64
+                    + self.cfg.turn_lag_um as u64
             }
             (turn, Place::Edge) => {
                 // In place: to the centre (aligned on a front wall), pivot,
@@ -898,6 +912,7 @@ mod tests {
         fast_top_speed: 2000,
         fast_turn_speed: 600,
         pivot_speed: 300,
+        turn_straight_um: 0,
         turn_inset_um: 0,
         turn_lag_um: 0,
         search_continuous_turns: true,

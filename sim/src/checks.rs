@@ -353,14 +353,18 @@ pub struct ArcOffset {
 }
 
 /// A straight cell at search speed, the firmware's uncalibrated right arc
-/// (outer wheel at speed, inner eased in and out), and straight on: the
+/// (its radius, outer wheel at speed, inner eased in and out), and
+/// straight on: the
 /// body against the pulses' kinematic pose 0.25 s after the arc.
 pub fn arc_offset(robot: &Robot) -> ArcOffset {
     let cfg = robot.firmware_config(180, 12.0, 1, 900.0);
     let step = robot.step_m();
     let rate = cfg.search_speed as f64;
     let beta = cfg.search_accel as f64;
-    let (half_cell, half_track) = (0.09, robot.track_mm / 2000.0);
+    let (half_cell, half_track) = (
+        0.09 - robot.firmware.turn_straight_mm / 1000.0,
+        robot.track_mm / 2000.0,
+    );
     let quarter = |r: f64| (std::f64::consts::FRAC_PI_2 * r / step).round() as usize;
     let (outer, inner) = (
         quarter(half_cell + half_track),

@@ -121,6 +121,9 @@ pub struct FirmwareParams {
     pub fast_turn_speed: u32,
     /// Pivot peak wheel speed, steps/s.
     pub pivot_speed: u32,
+    /// Straight before and after a continuous turn's arc, mm (the arc's
+    /// radius is half a cell less this).
+    pub turn_straight_mm: f64,
     /// Turn calibration: the arc drawn in by this much, mm (the twin's
     /// open-floor arc ends this far outside its line).
     pub turn_inset_mm: f64,
@@ -204,6 +207,7 @@ impl Robot {
             fast_top_speed: f.fast_top_speed,
             fast_turn_speed: f.fast_turn_speed,
             pivot_speed: f.pivot_speed,
+            turn_straight_um: (f.turn_straight_mm.clamp(0.0, 40.0) * 1000.0).round() as u32,
             turn_inset_um: (f.turn_inset_mm.max(0.0) * 1000.0).round() as u32,
             turn_lag_um: (f.turn_lag_mm.max(0.0) * 1000.0).round() as u32,
             search_continuous_turns: f.search_continuous_turns,
@@ -225,7 +229,7 @@ impl Robot {
         let step = self.step_m();
         let f = &self.firmware;
         let straight = f.fast_accel.max(f.search_accel) as f64 * step;
-        let r = cell_mm / 2000.0;
+        let r = (cell_mm / 2.0 - self.firmware.turn_straight_mm) / 1000.0;
         let (r1, r2) = (r - self.track_mm / 2000.0, r + self.track_mm / 2000.0);
         let outer = f.fast_turn_speed.max(f.search_speed) as f64 * step;
         let centre = outer * (r1 + r2) / (2.0 * r2);
@@ -329,6 +333,14 @@ impl Robot {
         }
         if self.track_mm >= 180.0 {
             return Err(("track_mm", "a track narrower than a cell".into()));
+        }
+        if !(0.0..=40.0).contains(&f.turn_straight_mm)
+            || self.track_mm / 2.0 + f.turn_straight_mm >= 90.0
+        {
+            return Err((
+                "turn_straight_mm",
+                "0 to 40 mm, leaving the inner wheel a turn radius above 0".into(),
+            ));
         }
         let (straight, lateral) = self.planned_accelerations(180.0);
         let limit = self.grip_margin * self.tyre_mu * G;

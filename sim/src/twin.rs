@@ -151,6 +151,18 @@ impl Judge {
     }
 }
 
+/// The run state as reports name it.
+pub fn state_name(s: RunState) -> &'static str {
+    match s {
+        RunState::Idle => "before the start",
+        RunState::Search => "in the search run",
+        RunState::Homing => "stopping at the start",
+        RunState::FastRun => "in a fast run",
+        RunState::Returning => "on the way home",
+        RunState::Done => "after the runs",
+    }
+}
+
 /// The cells a fast run's plan drives, the start first, planned on a copy
 /// of the brain as it stood before the run.
 fn planned_cells(brain: &firmware_core::Brain, limits: &firmware_core::MotionLimits) -> Vec<Cell> {
@@ -345,7 +357,12 @@ pub fn run_with(loaded: &Loaded, options: Options) -> Result<TwinReport, TwinErr
         if moved > 0.005 || (p.heading - still_since.1.heading).abs() > 0.05 {
             still_since = (t, p);
         } else if t - still_since.0 > STUCK_S {
-            report.failure = Some(format!("stuck at ({:.3}, {:.3}) m, t = {t:.2} s", p.x, p.y));
+            report.failure = Some(format!(
+                "stuck at ({:.3}, {:.3}) m, t = {t:.2} s, {}",
+                p.x,
+                p.y,
+                state_name(fw.state())
+            ));
         }
 
         // Lost: a decision is taken on entering the cell the brain was in,
@@ -399,10 +416,11 @@ pub fn run_with(loaded: &Loaded, options: Options) -> Result<TwinReport, TwinErr
             }
             if off > LOST_M {
                 report.failure = Some(format!(
-                    "lost: the firmware believes it is entering ({}, {}) but the mouse is {:.0} mm from that edge, t = {t:.2} s",
+                    "lost: the firmware believes it is entering ({}, {}) but the mouse is {:.0} mm from that edge, t = {t:.2} s, {}",
                     cell.x,
                     cell.y,
-                    off * 1000.0
+                    off * 1000.0,
+                    state_name(fw.state())
                 ));
             }
         }
