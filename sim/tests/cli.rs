@@ -47,6 +47,10 @@ fn every_command_has_help() {
         vec!["maze", "validate", "--help"],
         vec!["maze", "convert", "--help"],
         vec!["bench", "search", "--help"],
+        vec!["bench", "realtime", "--help"],
+        vec!["bench", "twin", "--help"],
+        vec!["run", "--help"],
+        vec!["validate", "--help"],
     ] {
         let o = mousetwin(&args);
         assert!(o.status.success(), "{args:?}");
@@ -138,4 +142,42 @@ fn compare_on_the_shared_classic_mazes_reports_two_unsolvable() {
     let s = &doc["summary"][0];
     assert_eq!(s["no_path"], 2);
     assert_eq!(s["solved"], s["shortest"]);
+}
+
+#[test]
+fn run_on_the_default_scene_reports_both_runs_and_exits_zero() {
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/../scenes/default.ron");
+    let o = mousetwin(&["run", scene, "--headless"]);
+    assert!(o.status.success(), "{}{}", stdout(&o), stderr(&o));
+    let out = stdout(&o);
+    assert!(out.lines().any(|l| l.starts_with("search ")), "{out}");
+    assert!(out.lines().any(|l| l.starts_with("fast ")), "{out}");
+    assert!(out.contains("result: ok"), "{out}");
+}
+
+#[test]
+fn run_fails_with_a_located_message_on_a_bad_scene_and_non_zero_on_no_path() {
+    let dir = temp("scene");
+    let scene = dir.join("s.ron");
+    std::fs::write(&scene, "(maze: \"m.txt\", robot: 3)").unwrap();
+    let o = mousetwin(&["run", scene.to_str().unwrap()]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("s.ron:1:"), "{}", stderr(&o));
+
+    let maze = dir.join("walled.txt");
+    std::fs::write(
+        &maze,
+        "o---o---o---o---o\n|   |           |\no   o   o---o   o\n|   |   | G |   |\no   o   o---o   o\n| S             |\no---o---o---o---o\n",
+    )
+    .unwrap();
+    let o = mousetwin(&["run", "--maze", maze.to_str().unwrap()]);
+    assert!(!o.status.success());
+    assert!(stdout(&o).contains("no path"), "{}", stdout(&o));
+}
+
+#[test]
+fn validate_passes_on_the_default_robot() {
+    let o = mousetwin(&["validate"]);
+    assert!(o.status.success(), "{}", stdout(&o));
+    assert!(stdout(&o).contains("result: ok"));
 }
