@@ -19,7 +19,7 @@ use crate::accel::AccelTable;
 use crate::maze::Rel;
 use crate::motor::{Drive, Leg, Motor, Profile};
 use crate::path::MotionLimits;
-use crate::search::{Brain, Decision, Move, Outcome, RouteKind, SearchConfig, Walls};
+use crate::search::{Brain, Decision, Move, Outcome, Phase, RouteKind, SearchConfig, Walls};
 
 /// Sensor order in a sample, thesis §1: left (U1), front-left (U2), front
 /// (U3), front-right (U4), right (U5).
@@ -104,6 +104,8 @@ pub struct Config {
     /// Time kept in hand to start a fast run (the run, the way home and a
     /// margin), ms: no fast run starts later than `time_limit_ms` less it.
     pub reserve_ms: u32,
+    /// Most start-to-goal trips of the search (at least 1).
+    pub search_trips: u8,
     /// Fast runs after the search run.
     pub fast_runs: u8,
     /// Competition time limit, ms.
@@ -235,6 +237,7 @@ pub struct Firmware<'t> {
     residual_nm: i64,
     facing_out: bool,
     fast_runs_done: u8,
+    trips: u8,
 }
 
 /// Inner and outer wheel radii of a continuous 90° turn, µm.
@@ -311,6 +314,7 @@ impl<'t> Firmware<'t> {
             residual_nm: 0,
             facing_out: false,
             fast_runs_done: 0,
+            trips: 0,
         })
     }
 
@@ -445,7 +449,20 @@ impl<'t> Firmware<'t> {
         match self.state {
             RunState::Search => {
                 self.brain.sense(self.read_walls());
-                match self.brain.decide() {
+                // A new trip out begins at the start: not past the limit.
+                let at_start = self.brain.position() == self.brain.start();
+                if at_start
+                    && self.brain.phase() == Phase::ToGoal
+                    && self.trips >= self.cfg.search_trips
+                {
+                    self.brain.end_search();
+                }
+                let before = self.brain.phase();
+                let decision = self.brain.decide();
+                if before == Phase::ToGoal && self.brain.phase() != Phase::ToGoal {
+                    self.trips = self.trips.saturating_add(1);
+                }
+                match decision {
                     Decision::Go(mv) => self.queue_move(mv, End::Cruise),
                     Decision::Finished(outcome) => {
                         self.outcome = Some(outcome);
@@ -923,6 +940,7 @@ mod tests {
         edge_at_wall_start_um: 51_000,
         posture_gap: 12,
         reserve_ms: 60_000,
+        search_trips: 4,
         fast_runs: 1,
         time_limit_ms: 900_000,
     };

@@ -360,6 +360,12 @@ impl Brain {
         self.advance(mv)
     }
 
+    /// Ends the search where it stands (the run state machine's limit on
+    /// trips); the next decision reports how it ended.
+    pub fn end_search(&mut self) {
+        self.phase = Phase::Done;
+    }
+
     /// The mouse turned in place by `rel` (at rest in a cell).
     pub fn turn_in_place(&mut self, rel: Rel) {
         self.heading = self.heading.turn(rel);

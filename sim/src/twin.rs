@@ -211,7 +211,7 @@ pub fn run_with(loaded: &Loaded, options: Options) -> Result<TwinReport, TwinErr
     let cfg = robot.firmware_config(
         (CELL_M * 1000.0) as u32,
         WALL_M * 1000.0,
-        scene.fast_runs,
+        (scene.search_runs, scene.fast_runs),
         scene.time_limit_s,
     );
     let tables = Tables::new(&cfg);
