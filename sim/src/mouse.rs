@@ -29,8 +29,6 @@ pub struct StepSample {
     pub slid: [f64; 2],
     /// Acceleration of the centre of mass across the heading, m/s².
     pub lateral: f64,
-    /// Acceleration of the centre of mass along the heading, m/s².
-    pub longitudinal: f64,
 }
 
 /// The mouse in its world.
@@ -98,24 +96,9 @@ impl Mouse {
         mouse
     }
 
-    /// Simulated time the drive has reached, s.
-    pub fn time(&self) -> f64 {
-        self.time
-    }
-
     /// A step pulse to `motor` now.
     pub fn pulse(&mut self, motor: Motor, forward: bool) {
         self.rotors[motor as usize].pulse(forward, self.time);
-    }
-
-    /// The rotors (left, right).
-    pub fn rotors(&self) -> &[Rotor; 2] {
-        &self.rotors
-    }
-
-    /// The motor model.
-    pub fn motor(&self) -> &MotorModel {
-        &self.motor
     }
 
     /// Steps lost by both motors so far.
@@ -220,7 +203,6 @@ impl Mouse {
             slip: self.slip,
             slid: self.slid,
             lateral: -s * ax + c * ay,
-            longitudinal: c * ax + s * ay,
         };
         self.prepare();
         sample

@@ -166,12 +166,6 @@ impl Robot {
         self.mass_kg * G * self.wheel_load_share / 2.0
     }
 
-    /// The largest ground acceleration the tyres can give the whole mouse,
-    /// m/s²: μ·g times the wheels' share of the weight.
-    pub fn grip_limit(&self) -> f64 {
-        self.tyre_mu * G * self.wheel_load_share
-    }
-
     /// Where the front sensor (U3) is in its cell when the mouse rests at
     /// the cell's centre: the wall distance it then reads, mm.
     fn front_stop_mm(&self, cell_mm: f64, wall_mm: f64) -> f64 {

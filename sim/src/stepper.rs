@@ -73,20 +73,9 @@ impl Rotor {
         self.last_pulse_s = Some(t_s);
     }
 
-    /// Steps commanded so far (forward positive).
-    pub fn commanded(&self) -> i64 {
-        self.commanded
-    }
-
     /// Steps lost so far.
     pub fn lost_steps(&self) -> u64 {
         self.lost
-    }
-
-    /// Load angle, electrical rad, within ±π.
-    pub fn load_angle(&self, m: &MotorModel) -> f64 {
-        let e = m.teeth * (self.commanded as f64 * m.step_rad - self.angle);
-        e - 2.0 * PI * self.cycles_slipped as f64
     }
 
     /// The field's mean speed, rad/s: one step per last pulse interval
