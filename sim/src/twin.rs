@@ -344,8 +344,10 @@ pub fn run_with(loaded: &Loaded, options: Options) -> Result<TwinReport, TwinErr
             }
             (true, Some(since)) if t - since > CRASH_CONTACT_S => {
                 report.failure = Some(format!(
-                    "crash: pressed on a wall for over {CRASH_CONTACT_S} s at ({:.3}, {:.3}) m, t = {t:.2} s",
-                    p.x, p.y
+                    "crash: pressed on a wall for over {CRASH_CONTACT_S} s at ({:.3}, {:.3}) m, t = {t:.2} s, {}",
+                    p.x,
+                    p.y,
+                    state_name(fw.state())
                 ));
             }
             (false, _) => touching_since = None,
