@@ -428,7 +428,9 @@ pub fn run_with(loaded: &Loaded, options: Options) -> Result<TwinReport, TwinErr
         }
 
         // Fast-run plan against the cells driven.
-        if fw.state() == RunState::Homing {
+        // The brain does not change while the mouse stops and turns at the
+        // start: one copy on entering that state serves the next fast run.
+        if fw.state() == RunState::Homing && last_state != RunState::Homing {
             before_fast = Some(fw.brain().clone());
         }
         if fw.state() != last_state {
