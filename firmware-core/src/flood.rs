@@ -22,7 +22,7 @@ pub enum Unknown {
 }
 
 /// Steps from every cell to the nearest source of the last flood.
-#[derive(Clone)]
+#[derive(Clone, PartialEq, Eq)]
 pub struct StepMap {
     steps: [u16; MAX_CELLS],
 }

@@ -244,6 +244,13 @@ impl Brain {
         self.cells_to_goal
     }
 
+    /// The step map of the brain's last flood: steps to the goal while it
+    /// searches, to the start on the way home (for a debug port or a
+    /// display; a least-time plan leaves its own costs here).
+    pub fn step_map(&self) -> &StepMap {
+        &self.map
+    }
+
     /// Cells marked dead (dead-end corridors and closed loops, §3.5.3–4).
     pub fn dead(&self) -> &CellSet {
         &self.dead
