@@ -13,6 +13,8 @@ use crate::world::{Pose, World};
 struct Emitter {
     at: (f64, f64),
     angle: f64,
+    /// The beam in the body frame (cos, sin of `angle`).
+    dir: (f64, f64),
     range: f64,
     thresholds: Vec<f64>,
 }
@@ -26,6 +28,8 @@ pub struct Reading {
     pub angle: f64,
     /// True distance to the wall hit within range, m.
     pub hit: Option<f64>,
+    /// The sensor's range, m.
+    pub range: f64,
     /// The receiver code.
     pub code: u8,
 }
@@ -47,6 +51,10 @@ impl IrSensors {
                 .map(|s| Emitter {
                     at: (s.at_mm.0 / 1000.0, s.at_mm.1 / 1000.0),
                     angle: s.angle_deg.to_radians(),
+                    dir: (
+                        s.angle_deg.to_radians().cos(),
+                        s.angle_deg.to_radians().sin(),
+                    ),
                     range: s.range_mm / 1000.0,
                     thresholds: s.thresholds_mm.iter().map(|t| t / 1000.0).collect(),
                 })
@@ -55,13 +63,27 @@ impl IrSensors {
         }
     }
 
+    /// Each emitter's beam from `pose`: origin (m), unit direction, range
+    /// (m), world frame.
+    pub fn beams(&self, pose: Pose) -> impl Iterator<Item = ((f64, f64), (f64, f64), f64)> + '_ {
+        let (s, c) = pose.heading.sin_cos();
+        self.emitters.iter().map(move |e| {
+            let from = (
+                pose.x + c * e.at.0 - s * e.at.1,
+                pose.y + s * e.at.0 + c * e.at.1,
+            );
+            let dir = (c * e.dir.0 - s * e.dir.1, s * e.dir.0 + c * e.dir.1);
+            (from, dir, e.range)
+        })
+    }
+
     /// Samples all five sensors from `pose`.
     pub fn sample(&self, world: &World, pose: Pose, rng: &mut impl Rng) -> [Reading; 5] {
         let mut out = [Reading::default(); 5];
-        for (e, r) in self.emitters.iter().zip(&mut out) {
-            let from = pose.apply(e.at);
+        for ((e, r), (from, dir, range)) in self.emitters.iter().zip(&mut out).zip(self.beams(pose))
+        {
             let angle = pose.heading + e.angle;
-            let hit = world.ray(from, angle, e.range);
+            let hit = world.ray(from, dir, range);
             let mut code = 0;
             if let Some(d) = hit {
                 let judged = d + self.noise.sample(rng);
@@ -75,6 +97,7 @@ impl IrSensors {
                 from,
                 angle,
                 hit,
+                range: e.range,
                 code,
             };
         }

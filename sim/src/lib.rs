@@ -11,6 +11,8 @@
 //!   [`ir`]: the IR sensors as parry ray casts.
 //! - [`twin`]: the physics twin (event clock, firmware, judge).
 //! - [`checks`]: physics validation against first principles.
+//! - [`record`]: what a run's logs receive; [`mcap_log`] writes them to
+//!   MCAP, [`rerun_log`] to the Rerun viewer; [`picture`] draws a run (SVG).
 //! - [`bench`]: the real-time benchmark.
 #![warn(missing_docs)]
 
@@ -21,7 +23,11 @@ pub mod generate;
 pub mod grid;
 pub mod ir;
 pub mod mazefile;
+pub mod mcap_log;
 pub mod mouse;
+pub mod picture;
+pub mod record;
+pub mod rerun_log;
 pub mod robot;
 pub mod ron_file;
 pub mod scene;

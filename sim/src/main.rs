@@ -3,6 +3,7 @@
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
@@ -12,8 +13,11 @@ use indicatif::{ProgressBar, ProgressStyle};
 use mousetwin::compare::{self, Summary};
 use mousetwin::grid::{self, GridReport};
 use mousetwin::mazefile::{self, Format, MazeFile};
+use mousetwin::mcap_log::McapLog;
+use mousetwin::record::Recorder;
+use mousetwin::rerun_log::{RerunLog, Sink};
 use mousetwin::robot::Robot;
-use mousetwin::{GRID_LIMITS, checks, generate, scene, twin, validate};
+use mousetwin::{GRID_LIMITS, checks, generate, picture, scene, twin, validate};
 
 /// The project's default maze, made by `mousetwin maze generate --seed 2013`.
 const DEFAULT_MAZE: &str = include_str!("../../scenes/mazes/twin-2013.txt");
@@ -28,6 +32,29 @@ const DEFAULT_MAZE_NAME: &str = "scenes/mazes/twin-2013.txt (embedded)";
 struct Cli {
     #[command(subcommand)]
     command: Command,
+}
+
+/// Where a run is recorded.
+#[derive(clap::Args, Default)]
+struct LogArgs {
+    /// Record the run to this MCAP file (Foxglove schemas; open it in
+    /// Foxglove or `rerun FILE.mcap`).
+    #[arg(long, value_name = "FILE")]
+    mcap: Option<PathBuf>,
+    /// Record the run to this Rerun file (`rerun FILE.rrd`).
+    #[arg(long, value_name = "FILE.rrd")]
+    rerun: Option<PathBuf>,
+    /// Start a Rerun viewer (`rerun` on the PATH) and stream the run to it.
+    #[arg(long)]
+    spawn: bool,
+    /// Stream the run to a Rerun viewer already running at this gRPC URL
+    /// (e.g. rerun+http://127.0.0.1:9876/proxy).
+    #[arg(long, value_name = "URL")]
+    connect: Option<String>,
+    /// Draw the maze, the walls the firmware knew at the end and the path
+    /// driven to this SVG file.
+    #[arg(long, value_name = "FILE.svg")]
+    picture: Option<PathBuf>,
 }
 
 #[derive(Subcommand)]
@@ -56,7 +83,8 @@ enum Command {
     Run {
         /// Scene file (default: the built-in scenes/default.ron).
         scene: Option<PathBuf>,
-        /// Run without a viewer (the default until a viewer is asked for).
+        /// Run without a viewer: --spawn and --connect are refused (files
+        /// are still written).
         #[arg(long)]
         headless: bool,
         /// Drive this maze file instead of the scene's.
@@ -69,6 +97,8 @@ enum Command {
         /// firmware believes it is (standard error).
         #[arg(long)]
         trace: bool,
+        #[command(flatten)]
+        logs: LogArgs,
     },
     /// Check a robot's physics against first principles (turn radius,
     /// lateral and longitudinal slip, lost steps).
@@ -151,6 +181,9 @@ enum BenchCommand {
     Realtime {
         /// Scene file (default: the built-in scene).
         scene: Option<PathBuf>,
+        /// Times each way this many times, in turn, and keeps the fastest.
+        #[arg(long, default_value_t = 3)]
+        repeat: usize,
     },
     /// The physics twin over many mazes with a scene's robot: the share
     /// completed cleanly (solved, fast run on the plan, no contact, no lost
@@ -221,15 +254,26 @@ fn run(cli: Cli) -> Result<ExitCode> {
         Command::Maze { command } => maze_cmd(command),
         Command::Run {
             scene,
-            headless: _,
+            headless,
             maze,
             json,
             trace,
-        } => run_cmd(&load_scene(scene.as_deref(), maze.as_deref())?, json, trace),
+            logs,
+        } => {
+            if headless && (logs.spawn || logs.connect.is_some()) {
+                bail!("--headless runs without a viewer: drop --spawn/--connect, or --headless");
+            }
+            run_cmd(
+                &load_scene(scene.as_deref(), maze.as_deref())?,
+                json,
+                trace,
+                &logs,
+            )
+        }
         Command::Validate { robot, json } => validate_cmd(robot.as_deref(), json),
         Command::Bench {
-            command: BenchCommand::Realtime { scene },
-        } => bench_realtime(&load_scene(scene.as_deref(), None)?),
+            command: BenchCommand::Realtime { scene, repeat },
+        } => bench_realtime(&load_scene(scene.as_deref(), None)?, repeat),
         Command::Bench {
             command: BenchCommand::Twin { paths, scene },
         } => bench_twin(&paths, &load_scene(scene.as_deref(), None)?),
@@ -555,8 +599,48 @@ fn load_scene(path: Option<&Path>, maze: Option<&Path>) -> Result<scene::Loaded>
     Ok(loaded)
 }
 
-fn run_cmd(loaded: &scene::Loaded, json: bool, trace: bool) -> Result<ExitCode> {
-    let r = twin::run_with(loaded, twin::Options { trace })?;
+/// Set by Ctrl-C while a logged run goes on: the run ends and its logs are
+/// finished, so the files stay valid.
+static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+
+fn run_cmd(loaded: &scene::Loaded, json: bool, trace: bool, logs: &LogArgs) -> Result<ExitCode> {
+    let mut mcap = logs.mcap.as_deref().map(McapLog::create).transpose()?;
+    let mut sinks: Vec<Sink> = logs.rerun.iter().cloned().map(Sink::File).collect();
+    if logs.spawn {
+        sinks.push(Sink::Spawn);
+    }
+    sinks.extend(logs.connect.iter().cloned().map(Sink::Connect));
+    let mut rerun = (!sinks.is_empty())
+        .then(|| RerunLog::new(&sinks))
+        .transpose()?;
+    let mut recorders: Vec<&mut dyn Recorder> = Vec::new();
+    if let Some(m) = mcap.as_mut() {
+        recorders.push(m);
+    }
+    if let Some(r) = rerun.as_mut() {
+        recorders.push(r);
+    }
+    if !recorders.is_empty() {
+        ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::Relaxed))
+            .context("installing the Ctrl-C handler")?;
+    }
+    let r = twin::run_with(
+        loaded,
+        twin::Options {
+            trace,
+            recorders,
+            stop: Some(&INTERRUPTED),
+        },
+    )?;
+    if let Some(m) = mcap.as_mut() {
+        m.finish()?;
+    }
+    if let Some(r) = rerun.as_mut() {
+        r.finish()?;
+    }
+    if let Some(p) = &logs.picture {
+        picture::draw(p, &loaded.maze, &r)?;
+    }
     if json {
         println!("{}", serde_json::to_string_pretty(&r)?);
     } else {
@@ -699,16 +783,33 @@ fn validate_cmd(path: Option<&Path>, json: bool) -> Result<ExitCode> {
     })
 }
 
-fn bench_realtime(loaded: &scene::Loaded) -> Result<ExitCode> {
-    let r = mousetwin::bench::realtime(loaded)?;
+fn bench_realtime(loaded: &scene::Loaded, repeat: usize) -> Result<ExitCode> {
+    let dir = std::env::temp_dir().join(format!("mousetwin-bench-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).with_context(|| format!("{}: cannot create", dir.display()))?;
+    let result = mousetwin::bench::realtime(loaded, &dir, repeat);
+    let size = |name: &str| std::fs::metadata(dir.join(name)).map_or(0, |m| m.len());
+    let (mcap, rrd) = (size("bench.mcap"), size("bench.rrd"));
+    // The logs are only timed; a failure to remove them changes nothing.
+    let _ = std::fs::remove_dir_all(&dir);
+    let r = result?;
     println!(
-        "simulated {:.1} s: closed loop {:.3} s host ({:.0}× real time), bare rapier + rays {:.3} s ({:.0}× real time); closed loop costs {:.2}× bare rapier",
+        "simulated {:.1} s: closed loop {:.3} s of CPU ({:.0}× real time), bare rapier + rays {:.3} s ({:.0}× real time); closed loop costs {:.2}× bare rapier",
         r.simulated_s,
         r.closed_loop_s,
         r.closed_factor(),
         r.bare_s,
         r.bare_factor(),
         r.overhead()
+    );
+    println!(
+        "logging: MCAP ({:.1} MB) {:.3} s, Rerun ({:.1} MB) {:.3} s, both {:.3} s of CPU ({:.0}× real time): {:.2}× the closed loop without logs",
+        mcap as f64 / 1e6,
+        r.mcap_s,
+        rrd as f64 / 1e6,
+        r.rerun_s,
+        r.logged_s,
+        r.simulated_s / r.logged_s,
+        r.logging_cost()
     );
     Ok(ExitCode::SUCCESS)
 }

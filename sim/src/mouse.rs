@@ -11,6 +11,7 @@ use firmware_core::Motor;
 use nalgebra::Vector2;
 
 use crate::mazefile::MazeFile;
+use crate::record::Wheel;
 use crate::robot::Robot;
 use crate::stepper::{MotorModel, Rotor};
 use crate::tyre::{self, Brush, Contact, Motion};
@@ -29,6 +30,8 @@ pub struct StepSample {
     pub slid: [f64; 2],
     /// Acceleration of the centre of mass across the heading, m/s².
     pub lateral: f64,
+    /// Acceleration of the centre of mass along the heading, m/s².
+    pub forward: f64,
 }
 
 /// The mouse in its world.
@@ -52,6 +55,10 @@ pub struct Mouse {
     motion: Motion,
     slip: [f64; 2],
     slid: [f64; 2],
+    /// The body's pose since the last rapier step (only a step moves it).
+    pose: Pose,
+    /// The centre of mass's velocity since the last step, m/s.
+    velocity: Vector2<f64>,
 }
 
 impl Mouse {
@@ -91,6 +98,8 @@ impl Mouse {
             },
             slip: [0.0; 2],
             slid: [0.0; 2],
+            pose,
+            velocity: Vector2::zeros(),
         };
         mouse.prepare();
         mouse
@@ -101,20 +110,40 @@ impl Mouse {
         self.rotors[motor as usize].pulse(forward, self.time);
     }
 
+    /// Each wheel (left, right) now: angle, speed, step rate and rim speed
+    /// (slip is the step sample's).
+    pub fn wheels(&self) -> [Wheel; 2] {
+        self.rotors.each_ref().map(|r| Wheel {
+            angle_rad: r.angle,
+            speed_rad_s: r.speed,
+            step_rate: r.step_rate(&self.motor, self.time),
+            rim_m_s: r.speed * self.wheel_r,
+            slip_m_s: 0.0,
+        })
+    }
+
     /// Steps lost by both motors so far.
     pub fn lost_steps(&self) -> u64 {
         self.rotors.iter().map(Rotor::lost_steps).sum()
     }
 
-    /// The contacts at the current pose, friction impulses reset.
+    /// The mouse's pose now (the axle midpoint).
+    pub fn pose(&self) -> Pose {
+        self.pose
+    }
+
+    /// The contacts at the body's pose, read from rapier; friction
+    /// impulses reset.
     fn prepare(&mut self) {
         let pose = self.world.pose();
+        self.pose = pose;
         let ((vx, vy), yaw_rate) = self.world.velocity();
+        self.velocity = Vector2::new(vx, vy);
         self.motion = Motion {
-            velocity: Vector2::new(vx, vy),
+            velocity: self.velocity,
             yaw_rate,
         };
-        let com = self.world.centre_of_mass();
+        let com = pose.apply((self.world.com_ahead(), 0.0));
         let (s, c) = pose.heading.sin_cos();
         let roll = Vector2::new(c, s);
         let offset = |b: (f64, f64)| {
@@ -141,7 +170,8 @@ impl Mouse {
     /// Integrates the rotors, with the tyres and skids acting on them and
     /// on the body, up to time `t` (s).
     pub fn advance_rotors(&mut self, t: f64) {
-        let (r, j) = (self.wheel_r, self.motor.inertia());
+        let r = self.wheel_r;
+        let r_over_j = r / self.motor.inertia();
         while self.time < t - 1e-12 {
             let h = (t - self.time).min(ROTOR_DT);
             let body = self.motion;
@@ -151,7 +181,7 @@ impl Mouse {
                 let c = &self.wheels[w];
                 let f = tyre::tyre(c, &mut self.brushes[w], &body, rotor.speed * r, h);
                 // The floor's push on the body is the rim's drag.
-                rotor.speed -= r * c.roll.dot(&f.force) * h / j;
+                rotor.speed -= r_over_j * c.roll.dot(&f.force) * h;
                 rotor.turn(&self.motor, h);
                 tyre::push(
                     c,
@@ -180,32 +210,34 @@ impl Mouse {
     /// One rapier step of `dt` with the friction impulses of the step; the
     /// rotors must have been advanced to the end of the step.
     pub fn step(&mut self) -> StepSample {
-        let ((vx, vy), _) = self.world.velocity();
-        let com = self.world.centre_of_mass();
+        let (vx, vy) = (self.velocity.x, self.velocity.y);
         let contacts = [
             self.wheels[0],
             self.wheels[1],
             self.skid_points[0],
             self.skid_points[1],
         ];
+        // The step's friction impulses, summed about the centre of mass.
+        let (mut linear, mut angular) = (Vector2::zeros(), 0.0);
         for (contact, p) in contacts.iter().zip(self.impulse) {
-            if p.norm() > 0.0 {
-                let at = (com.0 + contact.offset.x, com.1 + contact.offset.y);
-                self.world.push((p.x, p.y), at);
-            }
+            linear += p;
+            angular += contact.offset.perp(&p);
         }
+        self.world.push((linear.x, linear.y), angular);
         self.world.step();
-        let heading = self.world.pose().heading;
-        let (s, c) = heading.sin_cos();
-        let ((nx, ny), _) = self.world.velocity();
-        let (ax, ay) = ((nx - vx) / self.dt, (ny - vy) / self.dt);
-        let sample = StepSample {
-            slip: self.slip,
-            slid: self.slid,
-            lateral: -s * ax + c * ay,
-        };
+        let (slip, slid) = (self.slip, self.slid);
         self.prepare();
-        sample
+        let (s, c) = self.pose.heading.sin_cos();
+        let (ax, ay) = (
+            (self.velocity.x - vx) / self.dt,
+            (self.velocity.y - vy) / self.dt,
+        );
+        StepSample {
+            slip,
+            slid,
+            lateral: -s * ax + c * ay,
+            forward: c * ax + s * ay,
+        }
     }
 }
 

@@ -359,22 +359,3 @@ fn convex(p: &[(f64, f64)]) -> bool {
         (b.0 - a.0) * (c.1 - b.1) - (b.1 - a.1) * (c.0 - b.0) > 0.0
     })
 }
-
-/// Pull-out torque at `steps_s`, N·m (linear between the table's points,
-/// the last value beyond it).
-pub fn pull_out_nm(table: &[(f64, f64)], steps_s: f64) -> f64 {
-    let s = steps_s.abs();
-    let mut prev = table[0];
-    for &p in table {
-        if s <= p.0 {
-            let t = if p.0 > prev.0 {
-                (s - prev.0) / (p.0 - prev.0)
-            } else {
-                1.0
-            };
-            return (prev.1 + t * (p.1 - prev.1)) / 1000.0;
-        }
-        prev = p;
-    }
-    prev.1 / 1000.0
-}

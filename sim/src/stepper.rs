@@ -10,16 +10,20 @@
 
 use std::f64::consts::PI;
 
-use crate::robot::{Stepper, pull_out_nm};
+use crate::robot::Stepper;
 
 /// The constants of one motor model.
 #[derive(Clone, Debug)]
 pub struct MotorModel {
     step_rad: f64,
+    steps_per_rad: f64,
     teeth: f64,
     inertia: f64,
+    inv_inertia: f64,
     damping: f64,
-    pull_out: Vec<(f64, f64)>,
+    /// The pull-out curve as segments: (upper speed, torque at the lower
+    /// speed, slope), steps/s and N·m.
+    pull_out: Vec<(f64, f64, f64)>,
 }
 
 impl MotorModel {
@@ -28,11 +32,36 @@ impl MotorModel {
         let step_rad = m.step_angle_deg.to_radians();
         MotorModel {
             step_rad,
+            steps_per_rad: 1.0 / step_rad,
             teeth: PI / (2.0 * step_rad),
             inertia: m.rotor_inertia_kg_m2,
+            inv_inertia: 1.0 / m.rotor_inertia_kg_m2,
             damping: m.damping_mn_m_s / 1000.0,
-            pull_out: m.pull_out.clone(),
+            pull_out: m
+                .pull_out
+                .windows(2)
+                .map(|w| {
+                    let ((s0, t0), (s1, t1)) = (w[0], w[1]);
+                    let slope = if s1 > s0 { (t1 - t0) / (s1 - s0) } else { 0.0 };
+                    (s1, t0 / 1000.0 - slope * s0 / 1000.0, slope / 1000.0)
+                })
+                .chain(
+                    m.pull_out
+                        .last()
+                        .map(|&(_, t)| (f64::INFINITY, t / 1000.0, 0.0)),
+                )
+                .collect(),
         }
+    }
+
+    /// The pull-out torque at `steps_s` (either direction), N·m: the robot
+    /// file's curve, linear between its points, flat beyond the last.
+    fn pull_out(&self, steps_s: f64) -> f64 {
+        let s = steps_s.abs();
+        self.pull_out
+            .iter()
+            .find(|&&(upper, _, _)| s <= upper)
+            .map_or(0.0, |&(_, at_zero, slope)| at_zero + slope * s)
     }
 
     /// Rotor plus wheel inertia, kg·m².
@@ -57,6 +86,8 @@ pub struct Rotor {
     last_pulse_s: Option<f64>,
     interval_s: f64,
     direction: f64,
+    /// The field's mean speed while pulses keep coming, rad/s.
+    field_rad_s: f64,
     cycles_slipped: i64,
     lost: u64,
 }
@@ -71,6 +102,9 @@ impl Rotor {
         }
         self.direction = dir;
         self.last_pulse_s = Some(t_s);
+        if self.interval_s > 0.0 {
+            self.field_rad_s = self.direction / self.interval_s;
+        }
     }
 
     /// Steps lost so far.
@@ -83,23 +117,28 @@ impl Rotor {
     fn field_speed(&self, m: &MotorModel, t_s: f64) -> f64 {
         match self.last_pulse_s {
             Some(last) if self.interval_s > 0.0 && t_s - last <= self.interval_s => {
-                self.direction * m.step_rad / self.interval_s
+                self.field_rad_s * m.step_rad
             }
             _ => 0.0,
         }
     }
 
+    /// The step rate the rotor is driven at, steps/s (negative backwards,
+    /// zero once the next pulse is overdue).
+    pub fn step_rate(&self, m: &MotorModel, t_s: f64) -> f64 {
+        self.field_speed(m, t_s) * m.steps_per_rad
+    }
+
     /// Motor torque on the rotor now, N·m.
     pub fn torque(&self, m: &MotorModel, t_s: f64) -> f64 {
-        let steps_s = self.speed / m.step_rad;
+        let steps_s = self.speed * m.steps_per_rad;
         let e = m.teeth * (self.commanded as f64 * m.step_rad - self.angle);
-        pull_out_nm(&m.pull_out, steps_s) * e.sin()
-            - m.damping * (self.speed - self.field_speed(m, t_s))
+        m.pull_out(steps_s) * e.sin() - m.damping * (self.speed - self.field_speed(m, t_s))
     }
 
     /// The motor's torque acting over `dt` from `t_s`: changes the speed.
     pub fn accelerate(&mut self, m: &MotorModel, t_s: f64, dt: f64) {
-        self.speed += self.torque(m, t_s) * dt / m.inertia;
+        self.speed += self.torque(m, t_s) * dt * m.inv_inertia;
     }
 
     /// The speed acting over `dt`: turns the rotor. A slipped electrical
@@ -107,7 +146,7 @@ impl Rotor {
     pub fn turn(&mut self, m: &MotorModel, dt: f64) {
         self.angle += self.speed * dt;
         let e = m.teeth * (self.commanded as f64 * m.step_rad - self.angle);
-        let cycles = ((e + PI) / (2.0 * PI)).floor() as i64;
+        let cycles = ((e + PI) * (0.5 / PI)).floor() as i64;
         if cycles != self.cycles_slipped {
             self.lost += 4 * (cycles - self.cycles_slipped).unsigned_abs();
             self.cycles_slipped = cycles;

@@ -11,6 +11,8 @@
 use firmware_core::{
     Board, Cell, Dir, Firmware, Motor, Outcome, RouteKind, RunState, Side, Tables,
 };
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
@@ -18,6 +20,7 @@ use serde::Serialize;
 use crate::grid::search_config;
 use crate::ir::IrSensors;
 use crate::mouse::Mouse;
+use crate::record::{Event, Frame, Recorder, RunInfo};
 use crate::scene::Loaded;
 use crate::world::{CELL_M, Pose, WALL_M, cell_pose};
 
@@ -99,6 +102,9 @@ pub struct TwinReport {
     /// Axle positions every 10 ms (x, y, heading), for pictures and logs.
     #[serde(skip)]
     pub trajectory: Vec<Pose>,
+    /// The firmware's map of the maze at the end.
+    #[serde(skip)]
+    pub known_walls: firmware_core::Maze,
 }
 
 impl TwinReport {
@@ -114,11 +120,15 @@ struct Hw<'m> {
     mouse: &'m mut Mouse,
     due: [Option<u64>; 2],
     now: u64,
+    hz: f64,
     ticks_per_ms: u64,
 }
 
 impl Board for Hw<'_> {
     fn pulse(&mut self, motor: Motor, forward: bool) {
+        // The rotors are integrated up to each pulse, so that it lands on
+        // its tick; between pulses nothing changes what drives them.
+        self.mouse.advance_rotors(self.now as f64 / self.hz);
         self.mouse.pulse(motor, forward);
     }
     fn arm(&mut self, motor: Motor, counts: Option<u32>) {
@@ -187,11 +197,16 @@ fn planned_cells(brain: &firmware_core::Brain, limits: &firmware_core::MotionLim
 }
 
 /// How to run the twin.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct Options {
+#[derive(Default)]
+pub struct Options<'a> {
     /// Print, at each decision, where the mouse is against where the
     /// firmware believes it is (to standard error).
     pub trace: bool,
+    /// Logs to write the run to.
+    pub recorders: Vec<&'a mut dyn Recorder>,
+    /// Set (by a Ctrl-C handler, say) to end the run early; the report
+    /// then fails with "interrupted" and the logs are still finished.
+    pub stop: Option<&'a AtomicBool>,
 }
 
 /// Runs the scene's competition in the physics twin.
@@ -200,7 +215,7 @@ pub fn run(loaded: &Loaded) -> Result<TwinReport, TwinError> {
 }
 
 /// [`run`] with options.
-pub fn run_with(loaded: &Loaded, options: Options) -> Result<TwinReport, TwinError> {
+pub fn run_with(loaded: &Loaded, mut options: Options) -> Result<TwinReport, TwinError> {
     let (file, robot, scene) = (&loaded.maze, &loaded.robot, &loaded.scene);
     if let Some(c) = file.maze.cells().find(|&c| !file.maze.is_fully_known(c)) {
         return Err(TwinError::Maze(format!(
@@ -258,15 +273,43 @@ pub fn run_with(loaded: &Loaded, options: Options) -> Result<TwinReport, TwinErr
         failure: None,
         best_score_s: None,
         trajectory: Vec::new(),
+        known_walls: fw.brain().maze().clone(),
     };
 
     let mut hw = Hw {
         mouse: &mut mouse,
         due: [None; 2],
         now: 0,
+        hz: f as f64,
         ticks_per_ms: (f / 1000).max(1),
     };
+    let logging = !options.recorders.is_empty();
+    if logging {
+        let info = RunInfo {
+            scene: loaded.path.display().to_string(),
+            robot: robot.name.clone(),
+            maze: file.name.clone(),
+            seed: scene.seed,
+            walls: crate::world::wall_boxes(file),
+            size: (file.maze.width(), file.maze.height()),
+            outline: robot
+                .outline_mm
+                .iter()
+                .map(|&(x, y)| (x / 1000.0, y / 1000.0))
+                .collect(),
+            sensors: robot.ir.sensors.iter().map(|s| s.name.clone()).collect(),
+            mu_g,
+        };
+        for r in options.recorders.iter_mut() {
+            r.begin(&info);
+        }
+    }
+    let mut logged_walls: Option<firmware_core::Maze> = None;
+    let mut logged_steps: Option<firmware_core::StepMap> = None;
+    let mut logged_lost = 0u64;
+    let mut events: Vec<(f64, Event)> = Vec::new();
     let first = ir.sample(&hw.mouse.world, pose, &mut rng);
+    let mut last_ir = first;
     fw.on_sensors(first.map(|r| r.code));
     fw.start(&mut hw);
     fw.poll(&mut hw);
@@ -294,7 +337,6 @@ pub fn run_with(loaded: &Loaded, options: Options) -> Result<TwinReport, TwinErr
                 break;
             }
             hw.now = next;
-            hw.mouse.advance_rotors(next as f64 / f as f64);
             for motor in [Motor::Left, Motor::Right] {
                 if hw.due[motor as usize] == Some(next) {
                     hw.due[motor as usize] = None;
@@ -302,9 +344,10 @@ pub fn run_with(loaded: &Loaded, options: Options) -> Result<TwinReport, TwinErr
                 }
             }
             if next_ir == next {
-                let p = hw.mouse.world.pose();
+                let p = hw.mouse.pose();
                 let readings = ir.sample(&hw.mouse.world, p, &mut rng);
                 fw.on_sensors(readings.map(|r| r.code));
+                last_ir = readings;
                 next_ir += ir_ticks;
             }
             fw.poll(&mut hw);
@@ -314,11 +357,7 @@ pub fn run_with(loaded: &Loaded, options: Options) -> Result<TwinReport, TwinErr
         let sample = hw.mouse.step();
         step_index += 1;
         let t = end as f64 / f as f64;
-        let p = hw.mouse.world.pose();
-        if step_index.is_multiple_of((scene.physics_hz as u64 / 100).max(1)) {
-            report.trajectory.push(p);
-        }
-
+        let p = hw.mouse.pose();
         // Acceleration over μ·g, as a 10 ms mean.
         let window = (scene.physics_hz / 100.0).round().max(1.0) as usize;
         judge.lateral_window.push_back(sample.lateral);
@@ -328,6 +367,53 @@ pub fn run_with(loaded: &Loaded, options: Options) -> Result<TwinReport, TwinErr
         let lateral =
             (judge.lateral_window.iter().sum::<f64>() / judge.lateral_window.len() as f64).abs()
                 / mu_g;
+
+        let frame_due = step_index.is_multiple_of((scene.physics_hz as u64 / 100).max(1));
+        if frame_due {
+            report.trajectory.push(p);
+        }
+        if frame_due && logging {
+            let brain = fw.brain();
+            let mut wheels = hw.mouse.wheels();
+            for (w, slip) in wheels.iter_mut().zip(sample.slip) {
+                w.slip_m_s = slip;
+            }
+            let frame = Frame {
+                t_s: t,
+                pose: p,
+                believed: cell_pose(brain.position(), brain.heading()),
+                wheels,
+                lateral_mu_g: lateral,
+                forward_mu_g: sample.forward / mu_g,
+                ir: last_ir,
+            };
+            let lost = hw.mouse.lost_steps();
+            if lost > logged_lost {
+                events.push((t, Event::LostSteps(lost - logged_lost)));
+                logged_lost = lost;
+            }
+            let walls_changed = logged_walls.as_ref() != Some(brain.maze());
+            let steps_changed = logged_steps.as_ref() != Some(brain.step_map());
+            for r in options.recorders.iter_mut() {
+                r.frame(&frame);
+                if walls_changed {
+                    r.walls(t, brain.maze());
+                }
+                if steps_changed {
+                    r.steps(t, brain.maze(), brain.step_map());
+                }
+                for (at, e) in &events {
+                    r.event(*at, e);
+                }
+            }
+            events.clear();
+            if walls_changed {
+                logged_walls = Some(brain.maze().clone());
+            }
+            if steps_changed {
+                logged_steps = Some(brain.step_map().clone());
+            }
+        }
         let slip = sample.slip[0].max(sample.slip[1]);
         report.peak_slip_m_s = report.peak_slip_m_s.max(slip);
         report.peak_lateral_mu_g = report.peak_lateral_mu_g.max(lateral);
@@ -337,6 +423,9 @@ pub fn run_with(loaded: &Loaded, options: Options) -> Result<TwinReport, TwinErr
         match (touching, touching_since) {
             (true, None) => {
                 touching_since = Some(t);
+                if logging {
+                    events.push((t, Event::Contact));
+                }
                 judge.contacts += 1;
                 if let Some(run) = &mut judge.current {
                     run.contacts += 1;
@@ -467,6 +556,9 @@ pub fn run_with(loaded: &Loaded, options: Options) -> Result<TwinReport, TwinErr
                     RunState::FastRun => Some("fast"),
                     _ => None,
                 };
+                if let (Some(kind), true) = (kind, logging) {
+                    events.push((t, Event::RunStart(kind)));
+                }
                 judge.current = kind.map(|kind| RunReport {
                     kind,
                     start_s: t,
@@ -487,6 +579,9 @@ pub fn run_with(loaded: &Loaded, options: Options) -> Result<TwinReport, TwinErr
                     run.time_s = t - run.start_s;
                     run.lost_steps = lost - judge.lost_at_start;
                     run.score_s = run.time_s + t / 30.0 - 10.0;
+                    if logging {
+                        events.push((t, Event::Goal(run.kind, run.time_s)));
+                    }
                     judge
                         .runs
                         .push(judge.current.take().expect("matched above"));
@@ -503,6 +598,9 @@ pub fn run_with(loaded: &Loaded, options: Options) -> Result<TwinReport, TwinErr
         }
         judge.heading_q = q;
 
+        if options.stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
+            report.failure = Some(format!("interrupted at t = {t:.2} s"));
+        }
         if end >= limit_ticks {
             if judge.runs.is_empty() {
                 report.failure = Some(format!(
@@ -519,6 +617,7 @@ pub fn run_with(loaded: &Loaded, options: Options) -> Result<TwinReport, TwinErr
     report.contacts = judge.contacts;
     report.lost_steps = hw.mouse.lost_steps();
     report.outcome = fw.outcome().map(crate::grid::outcome_str);
+    report.known_walls = fw.brain().maze().clone();
     let known = fw.brain().maze();
     report.map_errors = file
         .maze
@@ -550,6 +649,12 @@ pub fn run_with(loaded: &Loaded, options: Options) -> Result<TwinReport, TwinErr
     }
     if report.failure.is_none() && scene.fast_runs > 0 && fw.fast_runs_done() == 0 {
         report.failure = Some("no fast run was made".into());
+    }
+    events.push((t_end, Event::End(report.failure.clone())));
+    for r in options.recorders.iter_mut() {
+        for (at, e) in &events {
+            r.event(*at, e);
+        }
     }
     Ok(report)
 }

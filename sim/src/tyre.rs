@@ -52,7 +52,8 @@ pub struct Brush {
 pub struct Force {
     /// Force on the body, world frame, N.
     pub force: Vector2<f64>,
-    /// Slip speed (rim minus ground), m/s.
+    /// Slip speed (rim minus ground) of a sliding patch, m/s (0 while it
+    /// sticks).
     pub slip: f64,
     /// Whether the patch slid (its force at the friction limit).
     pub sliding: bool,
@@ -74,10 +75,9 @@ pub fn tyre(c: &Contact, brush: &mut Brush, body: &Motion, rim: f64, h: f64) -> 
     let slip = Vector2::new(world_slip.dot(&c.roll), world_slip.dot(&across));
     brush.deflection += slip * h;
     let mut f = brush.deflection * brush.stiffness + slip * brush.damping;
-    let norm = f.norm();
-    let sliding = norm > c.limit;
+    let sliding = f.norm_squared() > c.limit * c.limit;
     if sliding {
-        f *= c.limit / norm;
+        f *= c.limit / f.norm();
         // Sliding: the bristles' spring force cannot exceed the limit
         // either; what the slip adds beyond it is slid, not stored.
         let spring = brush.deflection.norm() * brush.stiffness;
@@ -87,7 +87,7 @@ pub fn tyre(c: &Contact, brush: &mut Brush, body: &Motion, rim: f64, h: f64) -> 
     }
     Force {
         force: c.roll * f.x + across * f.y,
-        slip: slip.norm(),
+        slip: if sliding { slip.norm() } else { 0.0 },
         sliding,
     }
 }

@@ -95,6 +95,14 @@ pub struct World {
     physics: PhysicsWorld,
     body: RigidBodyHandle,
     chassis: ColliderHandle,
+    walls: Option<ColliderHandle>,
+    /// The parts of the walls' compound (all axis-aligned boxes) as
+    /// world-frame boxes, for the IR rays.
+    parts: Vec<parry2d::bounding_volume::Aabb>,
+    /// For each maze cell (row-major), the parts that touch its square:
+    /// the IR rays' broad phase (see [`World::ray`]).
+    cell_parts: Vec<Vec<u16>>,
+    size: (i64, i64),
     com_ahead: f64,
 }
 
@@ -110,7 +118,29 @@ impl World {
         physics.gravity = Vector::ZERO;
         physics.integration_parameters.dt = dt as Real;
         physics.integration_parameters.length_unit = 0.1;
-        if let Some(file) = maze {
+        // One solver pass per step: at 1 kHz a step is already shorter than
+        // each of the four substeps rapier's default takes at 60 Hz, and the
+        // only constraints are the rare wall contacts of one body.
+        physics.integration_parameters.num_solver_iterations = 1;
+        physics.integration_parameters.max_ccd_substeps = 0;
+        let mut cell_parts = Vec::new();
+        let mut parts = Vec::new();
+        let mut size = (0, 0);
+        let walls = maze.map(|file| {
+            let (w, h) = (file.maze.width() as i64, file.maze.height() as i64);
+            size = (w, h);
+            cell_parts = vec![Vec::new(); (w * h) as usize];
+            for (i, &(x, y, hx, hy)) in wall_boxes(file).iter().enumerate() {
+                let span = |lo: f64, hi: f64, n: i64| {
+                    ((lo / CELL_M).floor() as i64).max(0)
+                        ..=((hi / CELL_M).floor() as i64).min(n - 1)
+                };
+                for cy in span(y - hy, y + hy, h) {
+                    for cx in span(x - hx, x + hx, w) {
+                        cell_parts[(cy * w + cx) as usize].push(i as u16);
+                    }
+                }
+            }
             // One compound collider: the broad phase then tracks two
             // colliders, and parry's own tree finds the boxes.
             let ground = physics.insert_body(RigidBodyBuilder::fixed());
@@ -123,8 +153,18 @@ impl World {
                     )
                 })
                 .collect();
-            physics.insert_collider(ColliderBuilder::compound(boxes).friction(0.3), Some(ground));
-        }
+            let walls = physics
+                .insert_collider(ColliderBuilder::compound(boxes).friction(0.3), Some(ground));
+            let collider = &physics.colliders[walls];
+            if let Some(compound) = collider.shape().as_compound() {
+                parts = compound
+                    .shapes()
+                    .iter()
+                    .map(|(pose, shape)| shape.compute_aabb(&(collider.position() * pose)))
+                    .collect();
+            }
+            walls
+        });
         let com = robot.com_ahead_mm / 1000.0;
         let points = robot
             .outline_mm
@@ -149,6 +189,10 @@ impl World {
             physics,
             body,
             chassis,
+            walls,
+            parts,
+            cell_parts,
+            size,
             com_ahead: com,
         }
     }
@@ -173,26 +217,25 @@ impl World {
         ((v.x as f64, v.y as f64), self.rb().angvel() as f64)
     }
 
-    /// The centre of mass, world frame, m.
-    pub fn centre_of_mass(&self) -> (f64, f64) {
-        self.pose().apply((self.com_ahead, 0.0))
+    /// How far the centre of mass is ahead of the axle midpoint, m.
+    pub fn com_ahead(&self) -> f64 {
+        self.com_ahead
     }
 
-    /// Applies an impulse (N·s) at a world point (m) to the mouse.
-    pub fn push(&mut self, impulse: (f64, f64), at: (f64, f64)) {
-        self.physics.bodies[self.body].apply_impulse_at_point(
-            v2(impulse.0, impulse.1),
-            v2(at.0, at.1),
-            true,
-        );
-    }
-
-    /// Puts the mouse at `pose`, at rest (for replaying a path).
-    pub fn place(&mut self, pose: Pose) {
+    /// Applies an impulse (N·s) at the centre of mass and an angular
+    /// impulse (N·m·s) to the mouse.
+    pub fn push(&mut self, impulse: (f64, f64), angular: f64) {
         let body = &mut self.physics.bodies[self.body];
-        body.set_position(Pose2::new(v2(pose.x, pose.y), pose.heading as Real), true);
-        body.set_linvel(Vector::ZERO, true);
-        body.set_angvel(0.0, true);
+        body.apply_impulse(v2(impulse.0, impulse.1), true);
+        body.apply_torque_impulse(angular as Real, true);
+    }
+
+    /// Sets the mouse's velocity (m/s) and yaw rate (rad/s), for replaying
+    /// a path.
+    pub fn drive(&mut self, velocity: (f64, f64), yaw_rate: f64) {
+        let body = &mut self.physics.bodies[self.body];
+        body.set_linvel(v2(velocity.0, velocity.1), true);
+        body.set_angvel(yaw_rate as Real, true);
     }
 
     /// One physics step.
@@ -211,12 +254,56 @@ impl World {
             })
     }
 
-    /// Distance (m) from `from` along `angle` to the first wall or post
-    /// within `range`, by a parry ray cast.
-    pub fn ray(&self, from: (f64, f64), angle: f64, range: f64) -> Option<f64> {
-        let ray = Ray::new(v2(from.0, from.1), v2(angle.cos(), angle.sin()));
-        self.physics
-            .cast_ray(&ray, range as Real, true, QueryFilter::only_fixed())
-            .map(|(_, toi)| toi as f64)
+    /// Distance (m) from `from` along the unit vector `dir` to the first wall or post
+    /// within `range`: parry ray casts against the parts of the walls'
+    /// collider (axis-aligned boxes). The maze is a grid, so the broad
+    /// phase walks the cells the ray crosses (Amanatides and Woo) and casts
+    /// against the parts that touch each, stopping at the first cell whose
+    /// square holds a hit: parts not yet tried touch only cells farther
+    /// along. This gives the compound's own answer without its tree search.
+    pub fn ray(&self, from: (f64, f64), dir: (f64, f64), range: f64) -> Option<f64> {
+        self.walls?;
+        let (dx, dy) = dir;
+        let ray = Ray::new(v2(from.0, from.1), v2(dx, dy));
+        let (w, h) = self.size;
+        let (mut cx, mut cy) = (
+            (from.0 / CELL_M).floor() as i64,
+            (from.1 / CELL_M).floor() as i64,
+        );
+        // Distance along the ray to the next cell edge in x and y, and
+        // between edges.
+        let axis = |p: f64, d: f64, c: i64| {
+            if d > 0.0 {
+                (((c + 1) as f64 * CELL_M - p) / d, CELL_M / d, 1)
+            } else if d < 0.0 {
+                ((c as f64 * CELL_M - p) / d, -CELL_M / d, -1)
+            } else {
+                (f64::INFINITY, f64::INFINITY, 0)
+            }
+        };
+        let (mut next_x, step_x, sx) = axis(from.0, dx, cx);
+        let (mut next_y, step_y, sy) = axis(from.1, dy, cy);
+        let mut best: Option<f64> = None;
+        loop {
+            if (0..w).contains(&cx) && (0..h).contains(&cy) {
+                let limit = best.unwrap_or(range) as Real;
+                for &i in &self.cell_parts[(cy * w + cx) as usize] {
+                    if let Some(t) = self.parts[i as usize].cast_local_ray(&ray, limit, true) {
+                        best = Some(best.map_or(t as f64, |b: f64| b.min(t as f64)));
+                    }
+                }
+            }
+            let exit = next_x.min(next_y);
+            if best.is_some_and(|b| b <= exit) || exit > range {
+                return best;
+            }
+            if next_x < next_y {
+                cx += sx;
+                next_x += step_x;
+            } else {
+                cy += sy;
+                next_y += step_y;
+            }
+        }
     }
 }

@@ -181,3 +181,74 @@ fn validate_passes_on_the_default_robot() {
     assert!(o.status.success(), "{}", stdout(&o));
     assert!(stdout(&o).contains("result: ok"));
 }
+
+#[test]
+fn run_writes_mcap_rerun_and_picture_files() {
+    let dir = temp("logs");
+    let (mcap, rrd, svg) = (
+        dir.join("run.mcap"),
+        dir.join("run.rrd"),
+        dir.join("run.svg"),
+    );
+    let o = mousetwin(&[
+        "run",
+        "--headless",
+        "--mcap",
+        mcap.to_str().unwrap(),
+        "--rerun",
+        rrd.to_str().unwrap(),
+        "--picture",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}{}", stdout(&o), stderr(&o));
+    let bytes = std::fs::read(&mcap).unwrap();
+    let summary = mcap::Summary::read(&bytes).unwrap().expect("a summary");
+    assert_eq!(summary.channels.len(), 12);
+    // An .rrd file starts with Rerun's magic.
+    let rrd = std::fs::read(&rrd).unwrap();
+    assert_eq!(&rrd[..4], b"RRF2", "{:?}", &rrd[..8]);
+    assert!(rrd.len() > 100_000, "{} bytes", rrd.len());
+    let svg = std::fs::read_to_string(&svg).unwrap();
+    assert!(svg.starts_with("<svg"), "{}", &svg[..80]);
+    assert!(
+        svg.contains("search") && svg.contains("fast"),
+        "the caption names the runs"
+    );
+    // The known walls, and the search (blue) and fast run (orange) paths.
+    assert!(
+        svg.matches("<polyline").count() > 100,
+        "the known walls are drawn"
+    );
+    assert!(
+        svg.contains("#143CC8") && svg.contains("#E67800"),
+        "both runs' paths are drawn"
+    );
+}
+
+#[test]
+fn ctrl_c_ends_a_logged_run_with_a_finished_mcap_file() {
+    let dir = temp("interrupt");
+    let mcap = dir.join("run.mcap");
+    let child = Command::new(env!("CARGO_BIN_EXE_mousetwin"))
+        .args(["run", "--headless", "--mcap", mcap.to_str().unwrap()])
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Let it get going, then interrupt it as a user at the terminal would.
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    let killed = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let o = child.wait_with_output().unwrap();
+    assert!(
+        !o.status.success(),
+        "an interrupted run is not a finished competition"
+    );
+    assert!(stdout(&o).contains("interrupted"), "{}", stdout(&o));
+    let bytes = std::fs::read(&mcap).unwrap();
+    let summary = mcap::Summary::read(&bytes).unwrap().expect("a summary");
+    assert_eq!(summary.channels.len(), 12);
+    assert!(mcap::MessageStream::new(&bytes).unwrap().all(|m| m.is_ok()));
+}

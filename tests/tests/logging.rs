@@ -1,0 +1,165 @@
+//! A run recorded to MCAP and read back with the `mcap` crate: every
+//! channel, its schema, the message counts, and the last wall map equal to
+//! the firmware's final map.
+
+use std::collections::BTreeMap;
+use std::sync::atomic::AtomicBool;
+
+use foxglove::messages as fg;
+use mousetwin::mcap_log::{McapLog, wall_map_bytes};
+use mousetwin::record::Recorder;
+use mousetwin::scene;
+use mousetwin::twin::{self, Options};
+use prost::Message;
+
+const CHANNELS: [(&str, &str); 12] = [
+    ("/maze", "foxglove.SceneUpdate"),
+    ("/mouse/pose", "foxglove.PoseInFrame"),
+    ("/firmware/pose", "foxglove.PoseInFrame"),
+    ("/tf", "foxglove.FrameTransform"),
+    ("/mouse/outline", "foxglove.SceneUpdate"),
+    ("/wheels", "foxglove.JointStates"),
+    ("/drive", "drive.Drive"),
+    ("/ir", "foxglove.SceneUpdate"),
+    ("/firmware/wall_map", "foxglove.Grid"),
+    ("/firmware/walls", "foxglove.SceneUpdate"),
+    ("/firmware/step_map", "foxglove.Grid"),
+    ("/events", "foxglove.Log"),
+];
+
+fn record(loaded: &scene::Loaded, stop: Option<&AtomicBool>) -> (twin::TwinReport, Vec<u8>) {
+    let path = std::env::temp_dir().join(format!(
+        "mousetwin-logging-{}-{}.mcap",
+        std::process::id(),
+        stop.is_some()
+    ));
+    let mut log = McapLog::create(&path).unwrap();
+    let report = twin::run_with(
+        loaded,
+        Options {
+            recorders: vec![&mut log],
+            stop,
+            ..Options::default()
+        },
+    )
+    .unwrap();
+    log.finish().unwrap();
+    let bytes = std::fs::read(&path).unwrap();
+    std::fs::remove_file(&path).unwrap();
+    (report, bytes)
+}
+
+#[test]
+fn a_recorded_run_reads_back_with_every_channel_and_the_final_wall_map() {
+    let loaded = scene::builtin();
+    let (report, bytes) = record(&loaded, None);
+    assert!(report.ok(), "{:?}", report.failure);
+
+    let summary = mcap::Summary::read(&bytes)
+        .unwrap()
+        .expect("a summary section");
+    let stats = summary.stats.as_ref().expect("statistics");
+    assert!(!summary.chunk_indexes.is_empty(), "chunked");
+    assert!(
+        summary
+            .chunk_indexes
+            .iter()
+            .all(|c| c.compression == "zstd"),
+        "compressed"
+    );
+    let mut counts: BTreeMap<String, u64> = BTreeMap::new();
+    for (id, channel) in &summary.channels {
+        let schema = channel.schema.as_ref().expect("every channel has a schema");
+        let want = CHANNELS
+            .iter()
+            .find(|(topic, _)| *topic == channel.topic)
+            .unwrap_or_else(|| panic!("unexpected channel {}", channel.topic));
+        assert_eq!(schema.name, want.1, "{}", channel.topic);
+        assert_eq!(schema.encoding, "protobuf");
+        assert_eq!(channel.message_encoding, "protobuf");
+        counts.insert(
+            channel.topic.clone(),
+            stats.channel_message_counts.get(id).copied().unwrap_or(0),
+        );
+    }
+    assert_eq!(counts.len(), CHANNELS.len(), "{counts:?}");
+
+    // One frame every 10 ms of simulated time, on every per-frame channel.
+    let frames = report.trajectory.len() as u64;
+    for topic in [
+        "/mouse/pose",
+        "/firmware/pose",
+        "/tf",
+        "/wheels",
+        "/drive",
+        "/ir",
+    ] {
+        assert_eq!(counts[topic], frames, "{topic}");
+    }
+    assert_eq!(counts["/maze"], 1);
+    assert_eq!(counts["/mouse/outline"], 1);
+    // The map grows cell by cell: many changes, far fewer than frames.
+    assert_eq!(counts["/firmware/wall_map"], counts["/firmware/walls"]);
+    assert!((20..frames / 10).contains(&counts["/firmware/wall_map"]));
+    assert!(counts["/firmware/step_map"] > 5);
+    // Run start and goal for each timed run, and the end.
+    assert_eq!(counts["/events"], 2 * report.runs.len() as u64 + 1);
+
+    let mut last_map = None;
+    let mut last_time = 0;
+    let mut events = Vec::new();
+    for message in mcap::MessageStream::new(&bytes).unwrap() {
+        let message = message.unwrap();
+        assert!(message.log_time >= last_time || message.channel.topic == "/events");
+        if message.channel.topic != "/events" {
+            last_time = message.log_time;
+        }
+        match message.channel.topic.as_str() {
+            "/firmware/wall_map" => last_map = Some(fg::Grid::decode(&message.data[..]).unwrap()),
+            "/events" => events.push(fg::Log::decode(&message.data[..]).unwrap().message),
+            _ => {}
+        }
+    }
+    let map = last_map.unwrap();
+    assert_eq!(map.column_count, 16);
+    assert_eq!(
+        map.data.as_ref(),
+        wall_map_bytes(&report.known_walls).as_slice()
+    );
+    assert_eq!(events.first().map(String::as_str), Some("search run start"));
+    assert_eq!(events.last().map(String::as_str), Some("run end"));
+    // Simulated time, not the host's: the last frame is at the maze time.
+    assert!(last_time as f64 / 1e9 <= report.maze_time_s + 1e-9);
+    assert!(last_time as f64 / 1e9 > report.maze_time_s - 0.011);
+
+    let metadata: Vec<_> = summary
+        .metadata_indexes
+        .iter()
+        .map(|m| m.name.clone())
+        .collect();
+    assert_eq!(metadata, ["mousetwin"]);
+    let record = mcap::read::metadata(&bytes, &summary.metadata_indexes[0]).unwrap();
+    assert_eq!(record.metadata["seed"], loaded.scene.seed.to_string());
+    assert_eq!(record.metadata["maze"], report.maze);
+    assert_eq!(record.metadata["version"], env!("CARGO_PKG_VERSION"));
+}
+
+#[test]
+fn a_stopped_run_still_leaves_a_finished_file() {
+    let stop = AtomicBool::new(true);
+    let (report, bytes) = record(&scene::builtin(), Some(&stop));
+    assert!(
+        report
+            .failure
+            .as_deref()
+            .is_some_and(|f| f.starts_with("interrupted")),
+        "{:?}",
+        report.failure
+    );
+    let summary = mcap::Summary::read(&bytes)
+        .unwrap()
+        .expect("a summary section");
+    assert_eq!(summary.channels.len(), CHANNELS.len());
+    let count = mcap::MessageStream::new(&bytes).unwrap().count();
+    assert!(count > 0);
+}
