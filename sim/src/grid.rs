@@ -8,6 +8,7 @@ use firmware_core::{
 };
 
 use crate::mazefile::MazeFile;
+use crate::record::{Event, Frame, Recorder, RunInfo};
 
 /// Why a grid run could not be made.
 #[derive(Debug, thiserror::Error)]
@@ -155,6 +156,118 @@ pub fn run(
     strategy: Strategy,
     limits: &MotionLimits,
 ) -> Result<GridReport, GridError> {
+    run_logged(file, strategy, limits, &mut [])
+}
+
+/// The grid twin's log: a frame at every cell the mouse stops in, on the
+/// clock of the motion limits' cost model (each move takes what the plan
+/// says it takes), with the walls of the cell as the five sensors see
+/// them.
+struct GridLog<'r, 'a> {
+    recorders: &'r mut [&'a mut dyn Recorder],
+    t_s: f64,
+    walls: Option<firmware_core::Maze>,
+    steps: Option<StepMap>,
+}
+
+impl GridLog<'_, '_> {
+    fn begin(&mut self, file: &MazeFile) {
+        if self.recorders.is_empty() {
+            return;
+        }
+        let robot = crate::scene::builtin().robot;
+        let info = RunInfo {
+            scene: "grid twin".into(),
+            robot: "(none: the grid twin; the outline is the default robot's)".into(),
+            maze: file.name.clone(),
+            seed: 0,
+            walls: crate::world::wall_boxes(file),
+            size: (file.maze.width(), file.maze.height()),
+            outline: robot
+                .outline_mm
+                .iter()
+                .map(|&(x, y)| (x / 1000.0, y / 1000.0))
+                .collect(),
+            sensors: robot.ir.sensors.iter().map(|s| s.name.clone()).collect(),
+            mu_g: robot.tyre_mu * crate::robot::G,
+        };
+        for r in self.recorders.iter_mut() {
+            r.begin(&info);
+        }
+    }
+
+    /// A move that took `us` microseconds ended at `pos`, facing `heading`.
+    fn at(&mut self, us: u64, file: &MazeFile, brain: &Brain, pos: Cell, heading: Dir) {
+        self.t_s += us as f64 / 1e6;
+        if self.recorders.is_empty() {
+            return;
+        }
+        let pose = crate::world::cell_pose(pos, heading);
+        let half = (crate::world::CELL_M - crate::world::WALL_M) / 2.0;
+        let mut ir = [crate::ir::Reading::default(); 5];
+        let rels = [
+            Some(Rel::Left),
+            None,
+            Some(Rel::Front),
+            None,
+            Some(Rel::Right),
+        ];
+        for (k, (r, rel)) in ir.iter_mut().zip(rels).enumerate() {
+            let angle = pose.heading + std::f64::consts::FRAC_PI_4 * (2.0 - k as f64);
+            let wall = rel.is_some_and(|rel| file.maze.side(pos, heading.turn(rel)) != Side::Open);
+            *r = crate::ir::Reading {
+                from: (pose.x, pose.y),
+                angle,
+                hit: wall.then_some(half),
+                range: half,
+                code: wall as u8,
+            };
+        }
+        let frame = Frame {
+            t_s: self.t_s,
+            pose,
+            believed: crate::world::cell_pose(brain.position(), brain.heading()),
+            wheels: Default::default(),
+            lateral_mu_g: 0.0,
+            forward_mu_g: 0.0,
+            ir,
+        };
+        let walls_changed = self.walls.as_ref() != Some(brain.maze());
+        let steps_changed = self.steps.as_ref() != Some(brain.step_map());
+        for r in self.recorders.iter_mut() {
+            r.frame(&frame);
+            if walls_changed {
+                r.walls(self.t_s, brain.maze());
+            }
+            if steps_changed {
+                r.steps(self.t_s, brain.maze(), brain.step_map());
+            }
+        }
+        if walls_changed {
+            self.walls = Some(brain.maze().clone());
+        }
+        if steps_changed {
+            self.steps = Some(brain.step_map().clone());
+        }
+    }
+
+    fn event(&mut self, event: Event) {
+        for r in self.recorders.iter_mut() {
+            r.event(self.t_s, &event);
+        }
+    }
+}
+
+/// [`run`], recording the search and the fast run to `recorders`: a frame
+/// at every cell the mouse stops in, on the clock of the motion limits'
+/// cost model, with the walls of the cell as the sensors see them. The
+/// recorders are begun here and finished by the caller.
+pub fn run_logged(
+    file: &MazeFile,
+    strategy: Strategy,
+    limits: &MotionLimits,
+    recorders: &mut [&mut dyn Recorder],
+) -> Result<GridReport, GridError> {
     let name = file.name.clone();
     let unknown = file
         .maze
@@ -173,6 +286,15 @@ pub fn run(
             reason,
         })?;
     let (mut pos, mut heading) = (file.start, file.start_heading());
+    let mut log = GridLog {
+        recorders,
+        t_s: 0.0,
+        walls: None,
+        steps: None,
+    };
+    log.begin(file);
+    log.event(Event::RunStart("search"));
+    log.at(0, file, &brain, pos, heading);
     let mut trajectory = vec![pos];
     let (mut turns, mut cells) = (0u32, 0u32);
     let mut to_goal_run: Option<(u32, f64)> = None;
@@ -192,8 +314,12 @@ pub fn run(
                 turns += mv.turn.quarter_turns();
                 cells += mv.cells as u32;
                 trajectory.push(pos);
+                let us = limits.straight_us(mv.cells as u32)
+                    + mv.turn.quarter_turns() as u64 * limits.turn_us();
+                log.at(us, file, &brain, pos, heading);
                 if to_goal_run.is_none() && file.goals.contains(pos) {
                     to_goal_run = Some((turns, cells as f64));
+                    log.event(Event::Goal("search", log.t_s));
                 }
             }
         }
@@ -211,10 +337,32 @@ pub fn run(
             limits,
             pos,
             heading,
+            &mut GridLog {
+                recorders: &mut [],
+                t_s: 0.0,
+                walls: None,
+                steps: None,
+            },
         )?;
-        timed = follow(&mut brain, file, RouteKind::LeastTime, limits, pos, heading)?;
+        log.event(Event::RunStart("fast"));
+        let start_s = log.t_s;
+        timed = follow(
+            &mut brain,
+            file,
+            RouteKind::LeastTime,
+            limits,
+            pos,
+            heading,
+            &mut log,
+        )?;
         fast_run = timed.as_ref().map(|t| (t.turns, t.effective));
+        if timed.is_some() {
+            log.event(Event::Goal("fast", log.t_s - start_s));
+        }
     }
+    log.event(Event::End(
+        (outcome != Outcome::Solved).then(|| format!("the search ended: {}", outcome_str(outcome))),
+    ));
     let true_shortest = true_shortest(file);
     let is_shortest = matches!((&fewest, true_shortest), (Some(f), Some(t)) if f.cells == t);
     let score = match (to_goal_run, fast_run) {
@@ -271,6 +419,7 @@ fn follow(
     limits: &MotionLimits,
     mut pos: Cell,
     mut heading: Dir,
+    log: &mut GridLog,
 ) -> Result<Option<PathStats>, GridError> {
     if brain.plan_fast_run(kind, limits).is_none() {
         return Ok(None);
@@ -295,8 +444,10 @@ fn follow(
         stats.cells += mv.cells as u32;
         stats.turns += mv.turn.quarter_turns();
         stats.effective += effective(mv.cells as u32);
-        us +=
+        let move_us =
             limits.straight_us(mv.cells as u32) + mv.turn.quarter_turns() as u64 * limits.turn_us();
+        us += move_us;
+        log.at(move_us, file, brain, pos, heading);
         if stats.cells > limit {
             return Err(GridError::NoEnd {
                 maze: file.name.clone(),

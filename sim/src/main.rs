@@ -51,10 +51,6 @@ struct LogArgs {
     /// (e.g. rerun+http://127.0.0.1:9876/proxy).
     #[arg(long, value_name = "URL")]
     connect: Option<String>,
-    /// Draw the maze, the walls the firmware knew at the end and the path
-    /// driven to this SVG file.
-    #[arg(long, value_name = "FILE.svg")]
-    picture: Option<PathBuf>,
 }
 
 #[derive(Subcommand)]
@@ -66,6 +62,8 @@ enum Command {
         /// Search strategy: dfs, bfs, flood-frl, flood-centripetal, optimal.
         #[arg(long, short, default_value = "optimal", value_parser = parse_strategy)]
         algorithm: Strategy,
+        #[command(flatten)]
+        logs: LogArgs,
     },
     /// Every algorithm over maze files and folders, per maze and summarised.
     Compare {
@@ -99,6 +97,10 @@ enum Command {
         trace: bool,
         #[command(flatten)]
         logs: LogArgs,
+        /// Draw the maze, the walls the firmware knew at the end and the
+        /// path driven to this SVG file.
+        #[arg(long, value_name = "FILE.svg")]
+        picture: Option<PathBuf>,
     },
     /// Check a robot's physics against first principles (turn radius,
     /// lateral and longitudinal slip, lost steps).
@@ -238,7 +240,11 @@ fn load(path: Option<&Path>) -> Result<MazeFile> {
 
 fn run(cli: Cli) -> Result<ExitCode> {
     match cli.command {
-        Command::Solve { maze, algorithm } => solve(&load(maze.as_deref())?, algorithm),
+        Command::Solve {
+            maze,
+            algorithm,
+            logs,
+        } => solve(&load(maze.as_deref())?, algorithm, &logs),
         Command::Compare {
             paths,
             algorithms,
@@ -259,6 +265,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             json,
             trace,
             logs,
+            picture,
         } => {
             if headless && (logs.spawn || logs.connect.is_some()) {
                 bail!("--headless runs without a viewer: drop --spawn/--connect, or --headless");
@@ -268,6 +275,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 json,
                 trace,
                 &logs,
+                picture.as_deref(),
             )
         }
         Command::Validate { robot, json } => validate_cmd(robot.as_deref(), json),
@@ -288,8 +296,49 @@ fn run(cli: Cli) -> Result<ExitCode> {
     }
 }
 
-fn solve(file: &MazeFile, algorithm: Strategy) -> Result<ExitCode> {
-    let r = grid::run(file, algorithm, &GRID_LIMITS)?;
+/// The logs a command's flags ask for.
+struct Logs {
+    mcap: Option<McapLog>,
+    rerun: Option<RerunLog>,
+}
+
+impl Logs {
+    fn open(args: &LogArgs) -> Result<Logs> {
+        let mcap = args.mcap.as_deref().map(McapLog::create).transpose()?;
+        let mut sinks: Vec<Sink> = args.rerun.iter().cloned().map(Sink::File).collect();
+        if args.spawn {
+            sinks.push(Sink::Spawn);
+        }
+        sinks.extend(args.connect.iter().cloned().map(Sink::Connect));
+        let rerun = (!sinks.is_empty())
+            .then(|| RerunLog::new(&sinks))
+            .transpose()?;
+        Ok(Logs { mcap, rerun })
+    }
+
+    fn recorders(&mut self) -> Vec<&mut dyn Recorder> {
+        let mut out: Vec<&mut dyn Recorder> = Vec::new();
+        if let Some(m) = self.mcap.as_mut() {
+            out.push(m);
+        }
+        if let Some(r) = self.rerun.as_mut() {
+            out.push(r);
+        }
+        out
+    }
+
+    fn finish(&mut self) -> Result<()> {
+        for r in self.recorders() {
+            r.finish()?;
+        }
+        Ok(())
+    }
+}
+
+fn solve(file: &MazeFile, algorithm: Strategy, logs: &LogArgs) -> Result<ExitCode> {
+    let mut logs = Logs::open(logs)?;
+    let r = grid::run_logged(file, algorithm, &GRID_LIMITS, &mut logs.recorders())?;
+    logs.finish()?;
     println!("maze: {}  algorithm: {}", r.maze, r.algorithm);
     println!("outcome: {}", grid::outcome_str(r.outcome));
     match r.cells_to_goal {
@@ -603,23 +652,15 @@ fn load_scene(path: Option<&Path>, maze: Option<&Path>) -> Result<scene::Loaded>
 /// finished, so the files stay valid.
 static INTERRUPTED: AtomicBool = AtomicBool::new(false);
 
-fn run_cmd(loaded: &scene::Loaded, json: bool, trace: bool, logs: &LogArgs) -> Result<ExitCode> {
-    let mut mcap = logs.mcap.as_deref().map(McapLog::create).transpose()?;
-    let mut sinks: Vec<Sink> = logs.rerun.iter().cloned().map(Sink::File).collect();
-    if logs.spawn {
-        sinks.push(Sink::Spawn);
-    }
-    sinks.extend(logs.connect.iter().cloned().map(Sink::Connect));
-    let mut rerun = (!sinks.is_empty())
-        .then(|| RerunLog::new(&sinks))
-        .transpose()?;
-    let mut recorders: Vec<&mut dyn Recorder> = Vec::new();
-    if let Some(m) = mcap.as_mut() {
-        recorders.push(m);
-    }
-    if let Some(r) = rerun.as_mut() {
-        recorders.push(r);
-    }
+fn run_cmd(
+    loaded: &scene::Loaded,
+    json: bool,
+    trace: bool,
+    logs: &LogArgs,
+    picture: Option<&Path>,
+) -> Result<ExitCode> {
+    let mut logs = Logs::open(logs)?;
+    let recorders = logs.recorders();
     if !recorders.is_empty() {
         ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::Relaxed))
             .context("installing the Ctrl-C handler")?;
@@ -632,13 +673,8 @@ fn run_cmd(loaded: &scene::Loaded, json: bool, trace: bool, logs: &LogArgs) -> R
             stop: Some(&INTERRUPTED),
         },
     )?;
-    if let Some(m) = mcap.as_mut() {
-        m.finish()?;
-    }
-    if let Some(r) = rerun.as_mut() {
-        r.finish()?;
-    }
-    if let Some(p) = &logs.picture {
+    logs.finish()?;
+    if let Some(p) = picture {
         picture::draw(p, &loaded.maze, &r)?;
     }
     if json {

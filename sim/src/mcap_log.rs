@@ -149,8 +149,10 @@ fn line_list(
 }
 
 /// The bytes of the wall-map grid: per cell, row-major from the south-west
-/// corner, the firmware's wall bits then its known bits (bit 0 north, 1
-/// east, 2 south, 3 west, as [`Maze::wall_byte`]).
+/// corner, the firmware's wall byte (the thesis' table 3.4: a set bit is
+/// an open side, unknown sides read as walls) then its known-side mask;
+/// bit 0 north, 1 east, 2 south, 3 west ([`Maze::wall_byte`],
+/// [`Maze::known_mask`]).
 pub fn wall_map_bytes(maze: &Maze) -> Vec<u8> {
     let mut data = Vec::with_capacity(maze.width() * maze.height() * 2);
     for y in 0..maze.height() {

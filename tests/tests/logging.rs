@@ -163,3 +163,65 @@ fn a_stopped_run_still_leaves_a_finished_file() {
     let count = mcap::MessageStream::new(&bytes).unwrap().count();
     assert!(count > 0);
 }
+
+#[test]
+fn a_recorded_grid_run_holds_every_cell_it_stopped_in_and_a_true_map() {
+    use firmware_core::{Dir, Side};
+    let file = mousetwin::mazefile::parse(
+        include_str!("../../scenes/mazes/twin-2013.txt"),
+        "twin-2013.txt",
+        mousetwin::mazefile::Format::Mazefiles,
+    )
+    .unwrap();
+    let path = std::env::temp_dir().join(format!("mousetwin-grid-{}.mcap", std::process::id()));
+    let mut log = McapLog::create(&path).unwrap();
+    let report = mousetwin::grid::run_logged(
+        &file,
+        firmware_core::Strategy::Optimal,
+        &mousetwin::GRID_LIMITS,
+        &mut [&mut log],
+    )
+    .unwrap();
+    log.finish().unwrap();
+    let bytes = std::fs::read(&path).unwrap();
+    std::fs::remove_file(&path).unwrap();
+
+    let mut poses = 0;
+    let mut last_map = None;
+    for message in mcap::MessageStream::new(&bytes).unwrap() {
+        let message = message.unwrap();
+        match message.channel.topic.as_str() {
+            "/mouse/pose" => poses += 1,
+            "/firmware/wall_map" => last_map = Some(fg::Grid::decode(&message.data[..]).unwrap()),
+            _ => {}
+        }
+    }
+    // The start and every stop of the search (its trajectory), then at
+    // least one and at most one per cell for the fast run's moves.
+    let fast = report.timed.as_ref().unwrap();
+    let searched = report.trajectory.len();
+    assert!(
+        (searched + 1..=searched + fast.cells as usize).contains(&poses),
+        "{poses} poses, {searched} search stops, {} fast cells",
+        fast.cells
+    );
+    // What the firmware knew is what the maze has.
+    let map = last_map.unwrap();
+    let mut known = 0;
+    for c in file.maze.cells() {
+        let i = 2 * (c.y as usize * file.maze.width() + c.x as usize);
+        let (walls, mask) = (map.data[i], map.data[i + 1]);
+        for (bit, d) in [Dir::North, Dir::East, Dir::South, Dir::West]
+            .into_iter()
+            .enumerate()
+        {
+            if mask & (1 << bit) != 0 {
+                known += 1;
+                // The thesis' wall byte: a set bit is an open side.
+                let open = walls & (1 << bit) != 0;
+                assert_eq!(open, file.maze.side(c, d) == Side::Open, "{c:?} {d:?}");
+            }
+        }
+    }
+    assert!(known > 200, "{known} sides known");
+}
