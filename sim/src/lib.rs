@@ -13,9 +13,11 @@
 //! - [`checks`]: physics validation against first principles.
 //! - [`record`]: what a run's logs receive; [`mcap_log`] writes them to
 //!   MCAP, [`rerun_log`] to the Rerun viewer; [`picture`] draws a run (SVG).
-//! - [`bench`]: the real-time benchmark.
+//! - [`batch`]: physics runs over many mazes; [`sweep`]: over parameter
+//!   values; [`bench`]: the real-time benchmark.
 #![warn(missing_docs)]
 
+pub mod batch;
 pub mod bench;
 pub mod checks;
 pub mod compare;
@@ -32,6 +34,7 @@ pub mod robot;
 pub mod ron_file;
 pub mod scene;
 pub mod stepper;
+pub mod sweep;
 pub mod twin;
 pub mod tyre;
 pub mod validate;

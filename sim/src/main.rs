@@ -17,7 +17,7 @@ use mousetwin::mcap_log::McapLog;
 use mousetwin::record::Recorder;
 use mousetwin::rerun_log::{RerunLog, Sink};
 use mousetwin::robot::Robot;
-use mousetwin::{GRID_LIMITS, checks, generate, picture, scene, twin, validate};
+use mousetwin::{GRID_LIMITS, batch, checks, generate, picture, scene, sweep, twin, validate};
 
 /// The project's default maze, made by `mousetwin maze generate --seed 2013`.
 const DEFAULT_MAZE: &str = include_str!("../../scenes/mazes/twin-2013.txt");
@@ -101,6 +101,56 @@ enum Command {
         /// path driven to this SVG file.
         #[arg(long, value_name = "FILE.svg")]
         picture: Option<PathBuf>,
+    },
+    /// Physics runs over many mazes in parallel: one JSON line per maze
+    /// (to standard output or --output), a progress bar and a summary (on
+    /// standard error). A maze that fails is recorded and the batch goes on.
+    Batch {
+        /// Maze files or folders (read recursively, sorted).
+        #[arg(required = true)]
+        paths: Vec<PathBuf>,
+        /// Scene whose robot and settings to use (default: built-in).
+        #[arg(long)]
+        scene: Option<PathBuf>,
+        /// Threads (default: one per core).
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Run only every N-th maze from the I-th (0 <= I < N), e.g. 0/4,
+        /// for a cluster's array jobs.
+        #[arg(long, value_name = "I/N")]
+        shard: Option<batch::Shard>,
+        /// Write the JSON lines to this file instead of standard output.
+        #[arg(long, value_name = "FILE")]
+        output: Option<PathBuf>,
+    },
+    /// A scene over the cross product of parameter values, each
+    /// combination on the scene's maze or on --mazes: the batch's JSON
+    /// lines with the values, a summary per combination, and a plot.
+    Sweep {
+        /// Scene file (default: the built-in scene).
+        scene: Option<PathBuf>,
+        /// A parameter and its values, as the RON files name it, e.g.
+        /// robot.fast_top_speed=600,800,1000 or scene.seed=1,2,3; repeat
+        /// for a cross product.
+        #[arg(long = "set", required = true, value_name = "NAME=V1,V2,...")]
+        set: Vec<sweep::Param>,
+        /// Run every combination on these maze files or folders instead
+        /// of the scene's maze.
+        #[arg(long, num_args = 1..)]
+        mazes: Vec<PathBuf>,
+        /// Threads (default: one per core).
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Write the JSON lines to this file instead of standard output.
+        #[arg(long, value_name = "FILE")]
+        output: Option<PathBuf>,
+        /// Plot the mean fast-run time and the failure rate against a
+        /// parameter to this SVG file.
+        #[arg(long, value_name = "FILE.svg")]
+        plot: Option<PathBuf>,
+        /// The parameter of the plot's x axis (default: the first --set).
+        #[arg(long, value_name = "NAME")]
+        plot_x: Option<String>,
     },
     /// Check a robot's physics against first principles (turn radius,
     /// lateral and longitudinal slip, lost steps).
@@ -187,17 +237,6 @@ enum BenchCommand {
         #[arg(long, default_value_t = 3)]
         repeat: usize,
     },
-    /// The physics twin over many mazes with a scene's robot: the share
-    /// completed cleanly (solved, fast run on the plan, no contact, no lost
-    /// step), in parallel.
-    Twin {
-        /// Maze files or folders.
-        #[arg(required = true)]
-        paths: Vec<PathBuf>,
-        /// Scene whose robot and settings to use (default: built-in).
-        #[arg(long)]
-        scene: Option<PathBuf>,
-    },
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -278,13 +317,40 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 picture.as_deref(),
             )
         }
+        Command::Sweep {
+            scene,
+            set,
+            mazes,
+            jobs,
+            output,
+            plot,
+            plot_x,
+        } => sweep_cmd(
+            &load_scene(scene.as_deref(), None)?,
+            &set,
+            &mazes,
+            jobs,
+            output.as_deref(),
+            plot.as_deref()
+                .map(|p| (p, plot_x.unwrap_or_else(|| set[0].name.clone()))),
+        ),
         Command::Validate { robot, json } => validate_cmd(robot.as_deref(), json),
         Command::Bench {
             command: BenchCommand::Realtime { scene, repeat },
         } => bench_realtime(&load_scene(scene.as_deref(), None)?, repeat),
-        Command::Bench {
-            command: BenchCommand::Twin { paths, scene },
-        } => bench_twin(&paths, &load_scene(scene.as_deref(), None)?),
+        Command::Batch {
+            paths,
+            scene,
+            jobs,
+            shard,
+            output,
+        } => batch_cmd(
+            &paths,
+            &load_scene(scene.as_deref(), None)?,
+            jobs,
+            shard,
+            output.as_deref(),
+        ),
         Command::Bench {
             command:
                 BenchCommand::Search {
@@ -850,56 +916,170 @@ fn bench_realtime(loaded: &scene::Loaded, repeat: usize) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn bench_twin(paths: &[PathBuf], base: &scene::Loaded) -> Result<ExitCode> {
+/// JSON lines to a file or standard output, one writer for many threads.
+fn line_writer(output: Option<&Path>) -> Result<std::sync::Mutex<Box<dyn std::io::Write + Send>>> {
+    let out: Box<dyn std::io::Write + Send> = match output {
+        Some(p) => Box::new(std::io::BufWriter::new(
+            std::fs::File::create(p).with_context(|| format!("{}: cannot create", p.display()))?,
+        )),
+        None => Box::new(std::io::stdout()),
+    };
+    Ok(std::sync::Mutex::new(out))
+}
+
+fn write_line(
+    out: &std::sync::Mutex<Box<dyn std::io::Write + Send>>,
+    line: &impl serde::Serialize,
+) {
+    if let Ok(json) = serde_json::to_string(line) {
+        let mut out = out.lock().unwrap_or_else(|e| e.into_inner());
+        // A closed pipe ends the output, not the runs.
+        let _ = writeln!(out, "{json}").and_then(|()| out.flush());
+    }
+}
+
+fn pool(jobs: Option<usize>) -> Result<rayon::ThreadPool> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.unwrap_or(0))
+        .build()
+        .context("starting the worker threads")
+}
+
+fn sweep_cmd(
+    base: &scene::Loaded,
+    params: &[sweep::Param],
+    mazes: &[PathBuf],
+    jobs: Option<usize>,
+    output: Option<&Path>,
+    plot: Option<(&Path, String)>,
+) -> Result<ExitCode> {
     use rayon::prelude::*;
-    let (files, _) = read_mazes(paths)?;
-    let solvable: Vec<_> = files
-        .into_iter()
-        .filter(|f| grid::true_shortest(f).is_some())
+    let combos = sweep::combinations(params);
+    // Every combination must make a valid robot and scene before any runs.
+    for c in &combos {
+        sweep::apply(base, c).map_err(anyhow::Error::msg)?;
+    }
+    let files: Vec<Option<PathBuf>> = if mazes.is_empty() {
+        vec![None]
+    } else {
+        compare::maze_paths(mazes)
+            .context("listing maze files")?
+            .into_iter()
+            .map(Some)
+            .collect()
+    };
+    let jobs_list: Vec<_> = combos
+        .iter()
+        .flat_map(|c| files.iter().map(move |f| (c, f)))
         .collect();
-    let bar = progress(solvable.len());
+    let out = line_writer(output)?;
+    let pool = pool(jobs)?;
+    let bar = progress(jobs_list.len());
     let t0 = Instant::now();
-    let results: Vec<(String, Result<twin::TwinReport, String>)> = solvable
-        .par_iter()
-        .map(|file| {
-            let mut loaded = base.clone();
-            loaded.maze = file.clone();
-            let r = twin::run(&loaded).map_err(|e| e.to_string());
-            bar.inc(1);
-            (file.name.clone(), r)
-        })
-        .collect();
+    let lines: Vec<sweep::SweepLine> = pool.install(|| {
+        jobs_list
+            .par_iter()
+            .map(|(combo, maze)| {
+                let line = sweep::run_one(base, combo, maze.as_deref());
+                write_line(&out, &line);
+                bar.inc(1);
+                line
+            })
+            .collect()
+    });
     bar.finish_and_clear();
     let wall = t0.elapsed().as_secs_f64();
-    let mut clean = 0;
-    let mut simulated = 0.0;
-    for (name, r) in &results {
-        match r {
-            Ok(r) if r.ok() && r.contacts == 0 && r.lost_steps == 0 => {
-                clean += 1;
-                simulated += r.maze_time_s;
-            }
-            Ok(r) => {
-                simulated += r.maze_time_s;
-                println!(
-                    "{name}: {} (contacts {}, lost steps {}, map errors {})",
-                    r.failure.as_deref().unwrap_or("ok"),
-                    r.contacts,
-                    r.lost_steps,
-                    r.map_errors
-                );
-            }
-            Err(e) => println!("{name}: {e}"),
-        }
-    }
-    println!(
-        "{clean} of {} solvable mazes completed cleanly ({:.1} %); {:.0} s simulated in {:.1} s host ({:.0}× real time on {} threads)",
-        results.len(),
-        100.0 * clean as f64 / results.len().max(1) as f64,
-        simulated,
-        wall,
-        simulated / wall,
-        rayon::current_num_threads()
+    let rows = sweep::rows(&combos, &lines);
+    eprintln!(
+        "{:<40} {:>9} {:>9} {:>10} {:>10}  failures",
+        "parameters", "clean", "of", "search s", "fast s"
     );
+    for r in &rows {
+        let name: Vec<_> = r.params.iter().map(|(n, v)| format!("{n}={v}")).collect();
+        let s = &r.summary;
+        let kinds: Vec<_> = s.failures.iter().map(|(k, n)| format!("{k} {n}")).collect();
+        eprintln!(
+            "{:<40} {:>9} {:>9} {:>10} {:>10}  {}",
+            name.join(" "),
+            s.clean,
+            s.solvable,
+            s.mean_search_s.map_or("-".into(), |t| format!("{t:.2}")),
+            s.mean_fast_s.map_or("-".into(), |t| format!("{t:.2}")),
+            kinds.join(", ")
+        );
+    }
+    let simulated: f64 = lines.iter().map(|l| l.line.maze_time_s).sum();
+    eprintln!(
+        "{} runs, {simulated:.0} s simulated in {wall:.1} s wall time on {} threads",
+        lines.len(),
+        pool.current_num_threads()
+    );
+    if let Some((path, x)) = plot {
+        sweep::plot(path, &x, &rows)?;
+        eprintln!("plot: {}", path.display());
+    }
     Ok(ExitCode::SUCCESS)
+}
+
+fn batch_cmd(
+    paths: &[PathBuf],
+    base: &scene::Loaded,
+    jobs: Option<usize>,
+    shard: Option<batch::Shard>,
+    output: Option<&Path>,
+) -> Result<ExitCode> {
+    use rayon::prelude::*;
+    let mut files = compare::maze_paths(paths).context("listing maze files")?;
+    if files.is_empty() {
+        bail!("no maze files (.txt, .maze, .map, .num) under the given paths");
+    }
+    if let Some(s) = shard {
+        files = s.take(files);
+    }
+    let out = line_writer(output)?;
+    let pool = pool(jobs)?;
+    let bar = progress(files.len());
+    let t0 = Instant::now();
+    let lines: Vec<batch::Line> = pool.install(|| {
+        files
+            .par_iter()
+            .map(|path| {
+                let line = batch::run_one(base, path);
+                write_line(&out, &line);
+                bar.inc(1);
+                line
+            })
+            .collect()
+    });
+    bar.finish_and_clear();
+    let wall = t0.elapsed().as_secs_f64();
+    let s = batch::Summary::of(&lines);
+    let threads = pool.current_num_threads();
+    eprintln!(
+        "{} mazes ({} solvable, {} unreadable): {} of {} solvable completed cleanly ({:.1} %)",
+        s.mazes,
+        s.solvable,
+        s.errors,
+        s.clean,
+        s.solvable,
+        s.clean_percent()
+    );
+    if !s.failures.is_empty() {
+        let kinds: Vec<_> = s.failures.iter().map(|(k, n)| format!("{k} {n}")).collect();
+        eprintln!("failures of solvable mazes: {}", kinds.join(", "));
+    }
+    if let (Some(a), Some(b)) = (s.mean_search_s, s.mean_fast_s) {
+        eprintln!("clean mazes: mean search run {a:.2} s, mean fast run {b:.2} s");
+    }
+    eprintln!(
+        "{:.0} s simulated in {:.1} s wall time on {threads} threads ({:.0}× real time)",
+        s.simulated_s,
+        wall,
+        s.simulated_s / wall.max(1e-9)
+    );
+    Ok(if s.errors == 0 {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
+    })
 }

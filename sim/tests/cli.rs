@@ -252,3 +252,143 @@ fn ctrl_c_ends_a_logged_run_with_a_finished_mcap_file() {
     assert_eq!(summary.channels.len(), 12);
     assert!(mcap::MessageStream::new(&bytes).unwrap().all(|m| m.is_ok()));
 }
+
+#[test]
+fn batch_records_every_maze_even_bad_ones_and_shards_split_the_list() {
+    let dir = temp("batch");
+    let mazes = dir.join("mazes");
+    std::fs::create_dir_all(&mazes).unwrap();
+    for seed in ["1", "2"] {
+        let f = mazes.join(format!("gen-{seed}.txt"));
+        let o = mousetwin(&[
+            "maze",
+            "generate",
+            "--seed",
+            seed,
+            "-o",
+            f.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    // A goal walled off, and a file that is not a maze.
+    std::fs::write(
+        mazes.join("walled.txt"),
+        "o---o---o---o---o\n|   |           |\no   o   o---o   o\n|   |   | G |   |\no   o   o---o   o\n| S             |\no---o---o---o---o\n",
+    )
+    .unwrap();
+    std::fs::write(mazes.join("broken.txt"), "o---o\n| S x\n").unwrap();
+
+    let out = dir.join("runs.jsonl");
+    let o = mousetwin(&[
+        "batch",
+        mazes.to_str().unwrap(),
+        "--jobs",
+        "2",
+        "--output",
+        out.to_str().unwrap(),
+    ]);
+    // The unreadable file makes the exit status non-zero, after the rest ran.
+    assert!(!o.status.success());
+    let lines: Vec<serde_json::Value> = std::fs::read_to_string(&out)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 4);
+    let by = |name: &str| {
+        lines
+            .iter()
+            .find(|l| l["path"].as_str().unwrap().ends_with(name))
+            .unwrap()
+    };
+    for g in ["gen-1.txt", "gen-2.txt"] {
+        let l = by(g);
+        assert_eq!(l["clean"], true, "{l}");
+        assert_eq!(l["runs"].as_array().unwrap().len(), 2, "{l}");
+    }
+    assert_eq!(by("walled.txt")["solvable"], false);
+    assert_eq!(by("walled.txt")["clean"], false);
+    let broken = by("broken.txt");
+    assert!(broken["solvable"].is_null());
+    assert!(
+        broken["failure"].as_str().unwrap().contains("broken.txt:"),
+        "{broken}"
+    );
+    let err = stderr(&o);
+    assert!(
+        err.contains(
+            "4 mazes (2 solvable, 1 unreadable): 2 of 2 solvable completed cleanly (100.0 %)"
+        ),
+        "{err}"
+    );
+    assert!(err.contains("wall time on 2 threads"), "{err}");
+
+    // Two shards together are the whole batch, each maze once.
+    let mut seen = Vec::new();
+    for shard in ["0/2", "1/2"] {
+        let o = mousetwin(&["batch", mazes.to_str().unwrap(), "--shard", shard]);
+        for l in stdout(&o).lines() {
+            let v: serde_json::Value = serde_json::from_str(l).unwrap();
+            seen.push(v["path"].as_str().unwrap().to_string());
+        }
+    }
+    seen.sort();
+    let mut all: Vec<_> = lines
+        .iter()
+        .map(|l| l["path"].as_str().unwrap().to_string())
+        .collect();
+    all.sort();
+    assert_eq!(seen, all);
+    let o = mousetwin(&["batch", mazes.to_str().unwrap(), "--shard", "2/2"]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("0 <= I < N"), "{}", stderr(&o));
+}
+
+#[test]
+fn sweep_runs_each_value_and_plots_fast_time_against_it() {
+    let dir = temp("sweep");
+    let plot = dir.join("sweep.svg");
+    let o = mousetwin(&[
+        "sweep",
+        "--set",
+        "robot.firmware.fast_top_speed=600,1000",
+        "--plot",
+        plot.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let lines: Vec<serde_json::Value> = stdout(&o)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 2);
+    let fast = |speed: &str| {
+        let l = lines
+            .iter()
+            .find(|l| l["params"]["robot.firmware.fast_top_speed"] == speed)
+            .unwrap();
+        assert_eq!(l["clean"], true, "{l}");
+        l["runs"].as_array().unwrap().last().unwrap()["time_s"]
+            .as_f64()
+            .unwrap()
+    };
+    // A lower top speed makes a slower fast run on the same path.
+    assert!(
+        fast("600") > fast("1000") + 0.5,
+        "{} {}",
+        fast("600"),
+        fast("1000")
+    );
+    let svg = std::fs::read_to_string(&plot).unwrap();
+    assert!(svg.contains("mean fast-run time") && svg.contains("failed runs"));
+
+    let o = mousetwin(&["sweep", "--set", "robot.mass_kg=-1"]);
+    assert!(!o.status.success());
+    assert!(
+        stderr(&o).contains("mass_kg") && stderr(&o).contains("positive"),
+        "{}",
+        stderr(&o)
+    );
+    let o = mousetwin(&["sweep", "--set", "robot.wheels=1"]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("no field `wheels`"), "{}", stderr(&o));
+}

@@ -1,6 +1,6 @@
 //! The physics twin over a sample of the shared classic mazes: at least
 //! 95 % complete cleanly (search, a fast run on the brain's plan, no wall
-//! contact, no lost step). All of them: `mousetwin bench twin`.
+//! contact, no lost step). All of them: `mousetwin batch`.
 
 use mousetwin::{grid, scene, twin};
 

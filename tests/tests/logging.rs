@@ -3,7 +3,7 @@
 //! the firmware's final map.
 
 use std::collections::BTreeMap;
-use std::sync::atomic::AtomicBool;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use foxglove::messages as fg;
 use mousetwin::mcap_log::{McapLog, wall_map_bytes};
@@ -28,10 +28,12 @@ const CHANNELS: [(&str, &str); 12] = [
 ];
 
 fn record(loaded: &scene::Loaded, stop: Option<&AtomicBool>) -> (twin::TwinReport, Vec<u8>) {
+    // Tests run in parallel: each recording its own file.
+    static NEXT: AtomicUsize = AtomicUsize::new(0);
     let path = std::env::temp_dir().join(format!(
         "mousetwin-logging-{}-{}.mcap",
         std::process::id(),
-        stop.is_some()
+        NEXT.fetch_add(1, Ordering::Relaxed)
     ));
     let mut log = McapLog::create(&path).unwrap();
     let report = twin::run_with(
@@ -224,4 +226,17 @@ fn a_recorded_grid_run_holds_every_cell_it_stopped_in_and_a_true_map() {
         }
     }
     assert!(known > 200, "{known} sides known");
+}
+
+#[test]
+fn the_same_scene_and_seed_give_a_byte_identical_mcap_file() {
+    let mut loaded = scene::builtin();
+    loaded.scene.time_limit_s = 12.0;
+    let (_, a) = record(&loaded, None);
+    let (_, b) = record(&loaded, None);
+    assert!(a.len() > 10_000);
+    assert!(a == b, "two recordings of one scene and seed differ");
+    loaded.scene.seed += 1;
+    let (_, c) = record(&loaded, None);
+    assert!(a != c, "the seed drives the sensor noise, so the log");
 }

@@ -1,0 +1,248 @@
+//! Physics runs over many mazes: one JSON line per maze, and a summary.
+//!
+//! Each maze runs the scene's competition with the maze swapped in. A maze
+//! that cannot be read, or whose run fails, is recorded like any other and
+//! the batch goes on. `shard` takes every N-th maze so that a cluster's
+//! array jobs split the work without talking to each other.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+
+use crate::mazefile;
+use crate::scene::Loaded;
+use crate::twin::{self, RunReport};
+
+/// One shard of a batch: the mazes whose index in the sorted list is
+/// `index` modulo `count`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shard {
+    /// This shard, from 0.
+    pub index: usize,
+    /// How many shards.
+    pub count: usize,
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+
+    /// `I/N` with 0 ≤ I < N.
+    fn from_str(s: &str) -> Result<Shard, String> {
+        let bad = || format!("`{s}`: expected I/N with 0 <= I < N, e.g. 0/4");
+        let (i, n) = s.split_once('/').ok_or_else(bad)?;
+        let (index, count) = (
+            i.trim().parse().map_err(|_| bad())?,
+            n.trim().parse().map_err(|_| bad())?,
+        );
+        if count == 0 || index >= count {
+            return Err(bad());
+        }
+        Ok(Shard { index, count })
+    }
+}
+
+impl Shard {
+    /// The paths of this shard.
+    pub fn take(&self, paths: Vec<PathBuf>) -> Vec<PathBuf> {
+        paths
+            .into_iter()
+            .enumerate()
+            .filter(|(i, _)| i % self.count == self.index)
+            .map(|(_, p)| p)
+            .collect()
+    }
+}
+
+/// One timed run, as a batch line shows it.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct RunLine {
+    /// "search" or "fast".
+    pub kind: &'static str,
+    /// Run time, s.
+    pub time_s: f64,
+    /// Cells entered.
+    pub cells: u32,
+    /// 90° turns.
+    pub turns: u32,
+    /// IEEE score, s.
+    pub score_s: f64,
+}
+
+/// One maze's result.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct Line {
+    /// The maze file.
+    pub path: String,
+    /// The maze's name.
+    pub maze: String,
+    /// Whether the maze has a path from the start to the goal.
+    pub solvable: Option<bool>,
+    /// Whether the competition went cleanly: solved, a fast run on the
+    /// plan, no wall contact, no lost step.
+    pub clean: bool,
+    /// Why not, if it did not (a read error, a refused maze, a crash …).
+    pub failure: Option<String>,
+    /// How the firmware's search ended.
+    pub outcome: Option<&'static str>,
+    /// The timed runs.
+    pub runs: Vec<RunLine>,
+    /// Best run score, s.
+    pub best_score_s: Option<f64>,
+    /// Wall contacts.
+    pub contacts: u32,
+    /// Steps lost.
+    pub lost_steps: u64,
+    /// Largest tyre slip speed, m/s.
+    pub peak_slip_m_s: f64,
+    /// Largest lateral acceleration over μ·g.
+    pub peak_lateral_mu_g: f64,
+    /// Simulated time, s.
+    pub maze_time_s: f64,
+}
+
+fn run_line(r: &RunReport) -> RunLine {
+    RunLine {
+        kind: r.kind,
+        time_s: r.time_s,
+        cells: r.cells,
+        turns: r.turns,
+        score_s: r.score_s,
+    }
+}
+
+/// The line of a run that could not be made.
+pub fn failed(path: String, why: String) -> Line {
+    Line {
+        maze: path.clone(),
+        path,
+        solvable: None,
+        clean: false,
+        failure: Some(why),
+        outcome: None,
+        runs: Vec::new(),
+        best_score_s: None,
+        contacts: 0,
+        lost_steps: 0,
+        peak_slip_m_s: 0.0,
+        peak_lateral_mu_g: 0.0,
+        maze_time_s: 0.0,
+    }
+}
+
+/// Runs the scene on the maze at `path`.
+pub fn run_one(base: &Loaded, path: &Path) -> Line {
+    match mazefile::read(path) {
+        Ok(file) => {
+            let mut loaded = base.clone();
+            loaded.maze = file;
+            run_loaded(&loaded, &path.display().to_string())
+        }
+        Err(e) => failed(path.display().to_string(), e.to_string()),
+    }
+}
+
+/// Runs a loaded scene (its maze read from `path`).
+pub fn run_loaded(loaded: &Loaded, path: &str) -> Line {
+    let file = &loaded.maze;
+    let mut line = Line {
+        path: path.to_string(),
+        maze: file.name.clone(),
+        solvable: None,
+        clean: false,
+        failure: None,
+        outcome: None,
+        runs: Vec::new(),
+        best_score_s: None,
+        contacts: 0,
+        lost_steps: 0,
+        peak_slip_m_s: 0.0,
+        peak_lateral_mu_g: 0.0,
+        maze_time_s: 0.0,
+    };
+    line.solvable = Some(crate::grid::true_shortest(file).is_some());
+    match twin::run(loaded) {
+        Ok(r) => {
+            line.clean = r.ok() && r.contacts == 0 && r.lost_steps == 0;
+            line.failure = match (&r.failure, r.contacts, r.lost_steps) {
+                (Some(f), _, _) => Some(f.clone()),
+                (None, 0, 0) => None,
+                (None, c, l) => Some(format!("{c} wall contacts, {l} lost steps")),
+            };
+            line.outcome = r.outcome;
+            line.runs = r.runs.iter().map(run_line).collect();
+            line.best_score_s = r.best_score_s;
+            line.contacts = r.contacts;
+            line.lost_steps = r.lost_steps;
+            line.peak_slip_m_s = r.peak_slip_m_s;
+            line.peak_lateral_mu_g = r.peak_lateral_mu_g;
+            line.maze_time_s = r.maze_time_s;
+        }
+        Err(e) => line.failure = Some(e.to_string()),
+    }
+    line
+}
+
+/// What a batch came to.
+#[derive(Clone, Debug, Default, Serialize, PartialEq)]
+pub struct Summary {
+    /// Maze files run.
+    pub mazes: usize,
+    /// Of them, solvable.
+    pub solvable: usize,
+    /// Solvable mazes completed cleanly.
+    pub clean: usize,
+    /// Failures of solvable mazes by kind (the failure's first word:
+    /// crash, lost, stuck, time, …).
+    pub failures: BTreeMap<String, usize>,
+    /// Files that could not be read or run.
+    pub errors: usize,
+    /// Mean search and fast-run times of the clean mazes, s.
+    pub mean_search_s: Option<f64>,
+    /// Mean fast-run time of the clean mazes, s.
+    pub mean_fast_s: Option<f64>,
+    /// Simulated time, s.
+    pub simulated_s: f64,
+}
+
+impl Summary {
+    /// The summary of `lines`.
+    pub fn of(lines: &[Line]) -> Summary {
+        let mut s = Summary {
+            mazes: lines.len(),
+            ..Summary::default()
+        };
+        let mean = |v: Vec<f64>| (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64);
+        let (mut search, mut fast) = (Vec::new(), Vec::new());
+        for l in lines {
+            s.simulated_s += l.maze_time_s;
+            match l.solvable {
+                None => s.errors += 1,
+                Some(false) => {}
+                Some(true) => {
+                    s.solvable += 1;
+                    if l.clean {
+                        s.clean += 1;
+                        search.extend(l.runs.iter().find(|r| r.kind == "search").map(|r| r.time_s));
+                        fast.extend(l.runs.iter().rfind(|r| r.kind == "fast").map(|r| r.time_s));
+                    } else {
+                        let kind = l
+                            .failure
+                            .as_deref()
+                            .and_then(|f| f.split([':', ' ']).next())
+                            .unwrap_or("unknown");
+                        *s.failures.entry(kind.to_string()).or_default() += 1;
+                    }
+                }
+            }
+        }
+        s.mean_search_s = mean(search);
+        s.mean_fast_s = mean(fast);
+        s
+    }
+
+    /// The share of solvable mazes completed cleanly, %.
+    pub fn clean_percent(&self) -> f64 {
+        100.0 * self.clean as f64 / self.solvable.max(1) as f64
+    }
+}
