@@ -257,6 +257,13 @@ fn parse_strategy(s: &str) -> Result<Strategy, String> {
 }
 
 fn main() -> ExitCode {
+    // Output piped into `head` and the like ends the program quietly, as
+    // for any Unix tool, instead of panicking on the closed pipe.
+    // SAFETY: setting a signal's disposition to the default at start-up,
+    // before any other thread exists.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     match run(Cli::parse()) {
         Ok(code) => code,
         Err(e) => {

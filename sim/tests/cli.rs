@@ -392,3 +392,27 @@ fn sweep_runs_each_value_and_plots_fast_time_against_it() {
     assert!(!o.status.success());
     assert!(stderr(&o).contains("no field `wheels`"), "{}", stderr(&o));
 }
+
+#[test]
+fn output_cut_short_by_a_closed_pipe_ends_quietly() {
+    use std::io::Read;
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/mazes/classic");
+    if !dir.is_dir() {
+        println!("notice: {} is absent; skipping", dir.display());
+        return;
+    }
+    // About a megabyte of JSON, far more than a pipe holds.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_mousetwin"))
+        .args(["compare", dir.to_str().unwrap(), "--format", "json"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Read a little, then close the pipe, as `mousetwin compare … | head` does.
+    let mut start = [0u8; 16];
+    child.stdout.take().unwrap().read_exact(&mut start).unwrap();
+    assert_eq!(start[0], b'{');
+    let o = child.wait_with_output().unwrap();
+    let err = stderr(&o);
+    assert!(!err.contains("panicked"), "{err}");
+}
