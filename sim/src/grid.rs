@@ -189,7 +189,6 @@ impl GridLog<'_, '_> {
                 .map(|&(x, y)| (x / 1000.0, y / 1000.0))
                 .collect(),
             sensors: robot.ir.sensors.iter().map(|s| s.name.clone()).collect(),
-            mu_g: robot.tyre_mu * crate::robot::G,
         };
         for r in self.recorders.iter_mut() {
             r.begin(&info);

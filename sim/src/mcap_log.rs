@@ -73,6 +73,7 @@ pub struct McapLog {
     channels: Vec<u16>,
     sequence: u32,
     buffer: Vec<u8>,
+    sensors: Vec<String>,
     error: Option<anyhow::Error>,
 }
 
@@ -214,6 +215,7 @@ impl McapLog {
             channels: Vec::new(),
             sequence: 0,
             buffer: Vec::new(),
+            sensors: Vec::new(),
             error: None,
         })
     }
@@ -294,6 +296,7 @@ impl McapLog {
 
 impl Recorder for McapLog {
     fn begin(&mut self, info: &RunInfo) {
+        self.sensors = info.sensors.clone();
         if let Err(e) = self.open(info) {
             return self.fail(e);
         }
@@ -413,7 +416,11 @@ impl Recorder for McapLog {
                 });
             }
             ir.metadata.push(fg::KeyValuePair {
-                key: format!("U{}", k + 1),
+                key: self
+                    .sensors
+                    .get(k)
+                    .cloned()
+                    .unwrap_or_else(|| format!("U{}", k + 1)),
                 value: reading.code.to_string(),
             });
         }

@@ -25,10 +25,8 @@ pub struct RunInfo {
     pub size: (usize, usize),
     /// The chassis outline, body frame, m.
     pub outline: Vec<(f64, f64)>,
-    /// The five sensors' names.
+    /// The five sensors' names, in the order of a frame's readings.
     pub sensors: Vec<String>,
-    /// μ·g of the tyres, m/s².
-    pub mu_g: f64,
 }
 
 /// One wheel at a frame.

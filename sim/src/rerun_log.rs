@@ -37,6 +37,7 @@ pub enum Sink {
 pub struct RerunLog {
     rec: RecordingStream,
     outline: Vec<(f64, f64)>,
+    sensors: Vec<String>,
     /// The frames of the current simulated second, sent as columns when
     /// it ends: one chunk per entity per second instead of one per frame.
     frames: Vec<Frame>,
@@ -115,6 +116,7 @@ impl RerunLog {
         Ok(RerunLog {
             rec,
             outline: Vec::new(),
+            sensors: Vec::new(),
             frames: Vec::new(),
             second: 0,
             path_end: None,
@@ -217,7 +219,8 @@ impl RerunLog {
                 if let Some(d) = r.hit {
                     hits.push(pt((r.from.0 + c * d, r.from.1 + s * d)));
                     hit_colours.push(colour);
-                    labels.push(format!("U{} {}", k + 1, r.code));
+                    let name = self.sensors.get(k).map_or("?", String::as_str);
+                    labels.push(format!("{name} {}", r.code));
                     count += 1;
                 }
             }
@@ -257,6 +260,7 @@ impl RerunLog {
 impl Recorder for RerunLog {
     fn begin(&mut self, info: &RunInfo) {
         self.outline = info.outline.clone();
+        self.sensors = info.sensors.clone();
         let boxes = rerun::Boxes2D::from_centers_and_half_sizes(
             info.walls.iter().map(|&(x, y, _, _)| pt((x, y))),
             info.walls.iter().map(|&(_, _, hx, hy)| pt((hx, hy))),

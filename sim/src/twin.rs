@@ -298,7 +298,6 @@ pub fn run_with(loaded: &Loaded, mut options: Options) -> Result<TwinReport, Twi
                 .map(|&(x, y)| (x / 1000.0, y / 1000.0))
                 .collect(),
             sensors: robot.ir.sensors.iter().map(|s| s.name.clone()).collect(),
-            mu_g,
         };
         for r in options.recorders.iter_mut() {
             r.begin(&info);
