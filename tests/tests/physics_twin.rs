@@ -82,3 +82,44 @@ fn a_maze_with_unknown_walls_is_refused() {
     let e = twin::run(&loaded).unwrap_err().to_string();
     assert!(e.contains("unknown walls"), "{e}");
 }
+
+#[test]
+fn a_maze_smaller_than_sixteen_by_sixteen_is_searched_and_run_cleanly() {
+    let mut loaded = scene::builtin();
+    loaded.maze = mousetwin::generate::generate(8, 8, 3, 0).unwrap();
+    let r = twin::run(&loaded).unwrap();
+    assert_eq!(r.failure, None);
+    assert_eq!((r.contacts, r.lost_steps), (0, 0));
+    assert_eq!(r.fast_path_followed, Some(true));
+}
+
+#[test]
+fn a_half_size_maze_is_driven_at_the_robots_classic_pitch() {
+    // The thesis robot is a classic mouse: a 32 × 32 half-size layout is
+    // built with 18 cm cells (a 5.76 m square), not shrunk to 9 cm. At
+    // search speed 1024 such cells take longer than the 15-minute limit:
+    // the run ends there, reported, without a touch.
+    let Some(dir) = mousetwin_tests::shared_mazes("halfsize") else {
+        return;
+    };
+    let file = mazefile::read(&dir.join("japan2024hef.txt")).unwrap();
+    assert_eq!((file.maze.width(), file.maze.height()), (32, 32));
+    let mut loaded = scene::builtin();
+    loaded.maze = file;
+    let r = twin::run(&loaded).unwrap();
+    assert!(
+        r.failure.is_none()
+            || r.failure.as_deref() == Some("the search did not finish in the time limit"),
+        "{:?}",
+        r.failure
+    );
+    assert!((r.maze_time_s - loaded.scene.time_limit_s).abs() < 0.01 || r.failure.is_none());
+    assert_eq!((r.contacts, r.lost_steps), (0, 0));
+    // 32 cells of 18 cm lie between the start and the far wall.
+    let far = r
+        .trajectory
+        .iter()
+        .map(|p| p.x.max(p.y))
+        .fold(0.0, f64::max);
+    assert!(far > 16.0 * 0.18, "the mouse went {far:.2} m out");
+}
