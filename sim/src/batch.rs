@@ -183,6 +183,31 @@ pub fn run_loaded(loaded: &Loaded, path: &str) -> Line {
     line
 }
 
+/// The kind of a failure, for counting: the judge's word for it.
+fn failure_kind(failure: &str) -> &'static str {
+    const KINDS: [(&str, &str); 8] = [
+        ("crash", "crash"),
+        ("lost", "lost"),
+        ("stuck", "stuck"),
+        ("time limit", "time limit"),
+        ("interrupted", "interrupted"),
+        ("the search", "search unfinished"),
+        ("no fast run", "no fast run"),
+        ("a fast run left", "off the plan"),
+    ];
+    KINDS
+        .iter()
+        .find(|(prefix, _)| failure.starts_with(prefix))
+        .map_or(
+            if failure.contains("wall contacts") {
+                "contacts"
+            } else {
+                "other"
+            },
+            |&(_, kind)| kind,
+        )
+}
+
 /// What a batch came to.
 #[derive(Clone, Debug, Default, Serialize, PartialEq)]
 pub struct Summary {
@@ -192,8 +217,8 @@ pub struct Summary {
     pub solvable: usize,
     /// Solvable mazes completed cleanly.
     pub clean: usize,
-    /// Failures of solvable mazes by kind (the failure's first word:
-    /// crash, lost, stuck, time, …).
+    /// Failures of solvable mazes by kind (crash, lost, stuck, time limit,
+    /// search unfinished, no fast run, off the plan, contacts, other).
     pub failures: BTreeMap<String, usize>,
     /// Files that could not be read or run.
     pub errors: usize,
@@ -226,11 +251,7 @@ impl Summary {
                         search.extend(l.runs.iter().find(|r| r.kind == "search").map(|r| r.time_s));
                         fast.extend(l.runs.iter().rfind(|r| r.kind == "fast").map(|r| r.time_s));
                     } else {
-                        let kind = l
-                            .failure
-                            .as_deref()
-                            .and_then(|f| f.split([':', ' ']).next())
-                            .unwrap_or("unknown");
+                        let kind = failure_kind(l.failure.as_deref().unwrap_or(""));
                         *s.failures.entry(kind.to_string()).or_default() += 1;
                     }
                 }
