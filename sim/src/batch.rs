@@ -146,21 +146,10 @@ pub fn run_one(base: &Loaded, path: &Path) -> Line {
 pub fn run_loaded(loaded: &Loaded, path: &str) -> Line {
     let file = &loaded.maze;
     let mut line = Line {
-        path: path.to_string(),
         maze: file.name.clone(),
-        solvable: None,
-        clean: false,
-        failure: None,
-        outcome: None,
-        runs: Vec::new(),
-        best_score_s: None,
-        contacts: 0,
-        lost_steps: 0,
-        peak_slip_m_s: 0.0,
-        peak_lateral_mu_g: 0.0,
-        maze_time_s: 0.0,
+        solvable: Some(crate::grid::true_shortest(file).is_some()),
+        ..failed(path.to_string(), String::new())
     };
-    line.solvable = Some(crate::grid::true_shortest(file).is_some());
     match twin::run(loaded) {
         Ok(r) => {
             line.clean = r.ok() && r.contacts == 0 && r.lost_steps == 0;

@@ -176,20 +176,13 @@ impl GridLog<'_, '_> {
             return;
         }
         let robot = crate::scene::builtin().robot;
-        let info = RunInfo {
-            scene: "grid twin".into(),
-            robot: "(none: the grid twin; the outline is the default robot's)".into(),
-            maze: file.name.clone(),
-            seed: 0,
-            walls: crate::world::wall_boxes(file),
-            size: (file.maze.width(), file.maze.height()),
-            outline: robot
-                .outline_mm
-                .iter()
-                .map(|&(x, y)| (x / 1000.0, y / 1000.0))
-                .collect(),
-            sensors: robot.ir.sensors.iter().map(|s| s.name.clone()).collect(),
-        };
+        let info = RunInfo::new(
+            "grid twin".into(),
+            "(none: the grid twin; the outline is the default robot's)".into(),
+            0,
+            file,
+            &robot,
+        );
         for r in self.recorders.iter_mut() {
             r.begin(&info);
         }

@@ -952,6 +952,33 @@ fn pool(jobs: Option<usize>) -> Result<rayon::ThreadPool> {
         .context("starting the worker threads")
 }
 
+/// Runs `run` on every item on `pool`'s threads, writing each result as a
+/// JSON line as it ends, with a progress bar; the results in item order
+/// and the wall time.
+fn run_all<T: Sync, L: serde::Serialize + Send>(
+    pool: &rayon::ThreadPool,
+    items: &[T],
+    out: &std::sync::Mutex<Box<dyn std::io::Write + Send>>,
+    run: impl Fn(&T) -> L + Sync,
+) -> (Vec<L>, f64) {
+    use rayon::prelude::*;
+    let bar = progress(items.len());
+    let t0 = Instant::now();
+    let lines = pool.install(|| {
+        items
+            .par_iter()
+            .map(|item| {
+                let line = run(item);
+                write_line(out, &line);
+                bar.inc(1);
+                line
+            })
+            .collect()
+    });
+    bar.finish_and_clear();
+    (lines, t0.elapsed().as_secs_f64())
+}
+
 fn sweep_cmd(
     base: &scene::Loaded,
     params: &[sweep::Param],
@@ -960,7 +987,6 @@ fn sweep_cmd(
     output: Option<&Path>,
     plot: Option<(&Path, String)>,
 ) -> Result<ExitCode> {
-    use rayon::prelude::*;
     let combos = sweep::combinations(params);
     // Every combination must make a valid robot and scene before any runs.
     for c in &combos {
@@ -981,21 +1007,9 @@ fn sweep_cmd(
         .collect();
     let out = line_writer(output)?;
     let pool = pool(jobs)?;
-    let bar = progress(jobs_list.len());
-    let t0 = Instant::now();
-    let lines: Vec<sweep::SweepLine> = pool.install(|| {
-        jobs_list
-            .par_iter()
-            .map(|(combo, maze)| {
-                let line = sweep::run_one(base, combo, maze.as_deref());
-                write_line(&out, &line);
-                bar.inc(1);
-                line
-            })
-            .collect()
+    let (lines, wall) = run_all(&pool, &jobs_list, &out, |(combo, maze)| {
+        sweep::run_one(base, combo, maze.as_deref())
     });
-    bar.finish_and_clear();
-    let wall = t0.elapsed().as_secs_f64();
     let rows = sweep::rows(&combos, &lines);
     eprintln!(
         "{:<40} {:>9} {:>9} {:>10} {:>10}  failures",
@@ -1035,7 +1049,6 @@ fn batch_cmd(
     shard: Option<batch::Shard>,
     output: Option<&Path>,
 ) -> Result<ExitCode> {
-    use rayon::prelude::*;
     let mut files = compare::maze_paths(paths).context("listing maze files")?;
     if files.is_empty() {
         bail!("no maze files (.txt, .maze, .map, .num) under the given paths");
@@ -1045,21 +1058,7 @@ fn batch_cmd(
     }
     let out = line_writer(output)?;
     let pool = pool(jobs)?;
-    let bar = progress(files.len());
-    let t0 = Instant::now();
-    let lines: Vec<batch::Line> = pool.install(|| {
-        files
-            .par_iter()
-            .map(|path| {
-                let line = batch::run_one(base, path);
-                write_line(&out, &line);
-                bar.inc(1);
-                line
-            })
-            .collect()
-    });
-    bar.finish_and_clear();
-    let wall = t0.elapsed().as_secs_f64();
+    let (lines, wall) = run_all(&pool, &files, &out, |path| batch::run_one(base, path));
     let s = batch::Summary::of(&lines);
     let threads = pool.current_num_threads();
     eprintln!(

@@ -5,6 +5,8 @@
 use firmware_core::{Maze, StepMap};
 
 use crate::ir::Reading;
+use crate::mazefile::MazeFile;
+use crate::robot::Robot;
 use crate::world::Pose;
 
 /// What is fixed for the whole run.
@@ -27,6 +29,33 @@ pub struct RunInfo {
     pub outline: Vec<(f64, f64)>,
     /// The five sensors' names, in the order of a frame's readings.
     pub sensors: Vec<String>,
+}
+
+impl RunInfo {
+    /// The run info of `robot` in `file`; `scene` and `robot_name` as the
+    /// log should name them.
+    pub fn new(
+        scene: String,
+        robot_name: String,
+        seed: u64,
+        file: &MazeFile,
+        robot: &Robot,
+    ) -> RunInfo {
+        RunInfo {
+            scene,
+            robot: robot_name,
+            maze: file.name.clone(),
+            seed,
+            walls: crate::world::wall_boxes(file),
+            size: (file.maze.width(), file.maze.height()),
+            outline: robot
+                .outline_mm
+                .iter()
+                .map(|&(x, y)| (x / 1000.0, y / 1000.0))
+                .collect(),
+            sensors: robot.ir.sensors.iter().map(|s| s.name.clone()).collect(),
+        }
+    }
 }
 
 /// One wheel at a frame.

@@ -285,20 +285,13 @@ pub fn run_with(loaded: &Loaded, mut options: Options) -> Result<TwinReport, Twi
     };
     let logging = !options.recorders.is_empty();
     if logging {
-        let info = RunInfo {
-            scene: loaded.path.display().to_string(),
-            robot: robot.name.clone(),
-            maze: file.name.clone(),
-            seed: scene.seed,
-            walls: crate::world::wall_boxes(file),
-            size: (file.maze.width(), file.maze.height()),
-            outline: robot
-                .outline_mm
-                .iter()
-                .map(|&(x, y)| (x / 1000.0, y / 1000.0))
-                .collect(),
-            sensors: robot.ir.sensors.iter().map(|s| s.name.clone()).collect(),
-        };
+        let info = RunInfo::new(
+            loaded.path.display().to_string(),
+            robot.name.clone(),
+            scene.seed,
+            file,
+            robot,
+        );
         for r in options.recorders.iter_mut() {
             r.begin(&info);
         }
