@@ -48,7 +48,8 @@ fn every_command_has_help() {
         vec!["maze", "convert", "--help"],
         vec!["bench", "search", "--help"],
         vec!["bench", "realtime", "--help"],
-        vec!["bench", "twin", "--help"],
+        vec!["batch", "--help"],
+        vec!["sweep", "--help"],
         vec!["run", "--help"],
         vec!["validate", "--help"],
     ] {
