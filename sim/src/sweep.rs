@@ -221,54 +221,49 @@ pub fn plot(path: &Path, x: &str, rows: &[Row]) -> anyhow::Result<()> {
         .filter_map(|(x, s)| s.mean_fast_s.map(|t| (*x, t)))
         .collect();
     let t_max = times.iter().map(|p| p.1).fold(0.0, f64::max) * 1.15 + 1e-9;
-    let mut chart = ChartBuilder::on(&top)
-        .caption(
-            format!("mean fast-run time (clean runs) against {x}"),
-            ("sans-serif", 18),
-        )
-        .margin(12)
-        .x_label_area_size(36)
-        .y_label_area_size(56)
-        .build_cartesian_2d(x0 - pad..x1 + pad, 0.0..t_max)
-        .map_err(|e| fail(&e))?;
-    chart
-        .configure_mesh()
-        .x_desc(x)
-        .y_desc("s")
-        .draw()
-        .map_err(|e| fail(&e))?;
-    chart
-        .draw_series(LineSeries::new(times.iter().copied(), BLUE.stroke_width(2)))
-        .map_err(|e| fail(&e))?;
-    chart
-        .draw_series(times.iter().map(|&p| Circle::new(p, 4, BLUE.filled())))
-        .map_err(|e| fail(&e))?;
     let rates: Vec<(f64, f64)> = points
         .iter()
         .map(|(x, s)| (*x, 100.0 - s.clean_percent()))
         .collect();
-    let mut chart = ChartBuilder::on(&bottom)
-        .caption(
-            format!("failed runs (% of solvable) against {x}"),
-            ("sans-serif", 18),
-        )
+    let xs = x0 - pad..x1 + pad;
+    let caption = format!("mean fast-run time (clean runs) against {x}");
+    panel(
+        &top,
+        &caption,
+        x,
+        "s",
+        (xs.clone(), 0.0..t_max),
+        &times,
+        BLUE,
+    )
+    .map_err(|e| fail(&e))?;
+    let caption = format!("failed runs (% of solvable) against {x}");
+    panel(&bottom, &caption, x, "%", (xs, 0.0..100.0), &rates, RED).map_err(|e| fail(&e))?;
+    root.present().map_err(|e| fail(&e))?;
+    Ok(())
+}
+
+/// One panel of the sweep plot: `points` as a line with dots.
+fn panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    caption: &str,
+    x: &str,
+    y: &str,
+    (xs, ys): (std::ops::Range<f64>, std::ops::Range<f64>),
+    points: &[(f64, f64)],
+    colour: RGBColor,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, ("sans-serif", 18))
         .margin(12)
         .x_label_area_size(36)
         .y_label_area_size(56)
-        .build_cartesian_2d(x0 - pad..x1 + pad, 0.0..100.0)
-        .map_err(|e| fail(&e))?;
-    chart
-        .configure_mesh()
-        .x_desc(x)
-        .y_desc("%")
-        .draw()
-        .map_err(|e| fail(&e))?;
-    chart
-        .draw_series(LineSeries::new(rates.iter().copied(), RED.stroke_width(2)))
-        .map_err(|e| fail(&e))?;
-    chart
-        .draw_series(rates.iter().map(|&p| Circle::new(p, 4, RED.filled())))
-        .map_err(|e| fail(&e))?;
-    root.present().map_err(|e| fail(&e))?;
+        .build_cartesian_2d(xs, ys)?;
+    chart.configure_mesh().x_desc(x).y_desc(y).draw()?;
+    chart.draw_series(LineSeries::new(
+        points.iter().copied(),
+        colour.stroke_width(2),
+    ))?;
+    chart.draw_series(points.iter().map(|&p| Circle::new(p, 4, colour.filled())))?;
     Ok(())
 }

@@ -6,7 +6,8 @@
 //! interrupt at exactly the tick it programmed, the IR sample interrupt
 //! fires once per sample period, and the main loop runs after every
 //! interrupt. Physics steps at a fixed rate between events; the rotors are
-//! integrated up to each event so that every step pulse lands on time.
+//! integrated up to each step pulse (and each physics step) so that every
+//! pulse lands on its tick.
 
 use firmware_core::{
     Board, Cell, Dir, Firmware, Motor, Outcome, RouteKind, RunState, Side, Tables,
