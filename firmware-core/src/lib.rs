@@ -30,7 +30,10 @@ pub use maze::{Cell, CellSet, Dir, MAX_SIDE, Maze, Rel, Side};
 pub use motor::Motor;
 pub use path::MotionLimits;
 pub use run::{Board, Config, Firmware, FirmwareError, RunState, Tables};
-pub use search::{Brain, Decision, Move, Outcome, Phase, RouteKind, SearchConfig, Strategy, Walls};
+pub use search::{
+    Brain, Decision, LOST_CONFLICTS, Move, Outcome, Phase, RECENT, RouteKind, SearchConfig,
+    Strategy, Walls,
+};
 
 #[cfg(test)]
 mod tests {

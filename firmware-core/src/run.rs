@@ -46,8 +46,14 @@ pub const FRONT_NEAR: u8 = 0x04;
 /// decides, so that the next move is queued before the edge.
 const LOOKAHEAD: u32 = 8;
 
-/// IR samples in a row that must ask for the same posture correction.
+/// IR samples in a row that must agree before the firmware acts on them:
+/// the same posture correction, a post's face, the front wall's distance.
+/// A receiver that drops out (or sees a glint) for fewer samples is
+/// ignored.
 const DEBOUNCE: u8 = 3;
+
+/// IR samples (at most 16) whose majority gives the walls at a decision.
+const VOTE: u8 = 16;
 
 /// The robot-specific constants the firmware is built with.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -191,6 +197,26 @@ struct Segment {
 
 const QUEUE: usize = 6;
 
+/// A sensor change that fixes the mouse's position once it has held for
+/// [`DEBOUNCE`] samples.
+#[derive(Clone, Copy)]
+struct Pending {
+    /// The sensor that changed.
+    sensor: usize,
+    /// Axle to the next cell edge (or, for [`FRONT_NEAR`], travel left to
+    /// the stop point) when it changed, µm.
+    distance_um: u32,
+    /// The odometer when it changed.
+    odometer: u32,
+    /// What the sensor reports since it changed: a wall seen (side
+    /// sensors), [`FRONT_EDGE`] or [`FRONT_NEAR`] (front).
+    state: bool,
+    /// Samples it has held.
+    held: u8,
+    /// Front wall alignment on a stopping straight (else a cell edge).
+    stop: bool,
+}
+
 #[derive(Clone, Copy)]
 struct Indexes {
     search: u16,
@@ -228,6 +254,18 @@ pub struct Firmware<'t> {
     place: Place,
     levels: [u8; SENSORS],
     previous: [u8; SENSORS],
+    /// Per wall sensor (left, front, right), one bit per sample (newest
+    /// lowest): a wall seen.
+    seen: [u16; 3],
+    samples: u8,
+    /// Left-motor steps issued since power-up (the odometer that times a
+    /// sensor change that is still being confirmed).
+    odometer: u32,
+    /// A post's face or the front wall's distance seen, not yet confirmed.
+    pending: Option<Pending>,
+    /// Samples the alignment state of the left, front and right sensors
+    /// has held.
+    held: [u8; 3],
     decide_now: bool,
     next_move: Option<Move>,
     since_skip: u16,
@@ -305,6 +343,11 @@ impl<'t> Firmware<'t> {
             place: Place::Centre,
             levels: [0; SENSORS],
             previous: [0; SENSORS],
+            seen: [0; 3],
+            samples: 0,
+            odometer: 0,
+            pending: None,
+            held: [0; 3],
             decide_now: false,
             next_move: None,
             since_skip: u16::MAX,
@@ -345,19 +388,74 @@ impl<'t> Firmware<'t> {
 
     /// The start key: the mouse stands at rest at the start cell's centre,
     /// facing its open side. Reads the start cell's walls and sets off.
+    ///
+    /// Pressed again after the start, it is a touch (thesis §5): the
+    /// handler has put the mouse back there, and the firmware goes on with
+    /// its map: the search where it stopped, else the fast runs still to
+    /// make. The rules build the start cell with walls left and right and
+    /// open ahead; when the sensors do not see it so, a receiver is faulty
+    /// and the mouse stays put ([`Outcome::SensorFault`]).
     pub fn start<B: Board>(&mut self, hw: &mut B) {
-        if self.state != RunState::Idle {
+        let walls = self.read_walls();
+        if !walls.left || !walls.right || walls.front {
+            self.halt(hw);
+            self.outcome = Some(Outcome::SensorFault);
+            self.state = RunState::Done;
             return;
+        }
+        match (self.state, self.outcome) {
+            (RunState::Idle, _) => {}
+            (_, Some(Outcome::Solved)) => {
+                // Back at the start, facing out: the next fast run.
+                self.halt(hw);
+                self.brain.restart();
+                self.state = RunState::Homing;
+                self.facing_out = true;
+                return;
+            }
+            (_, Some(Outcome::NoPath)) => return,
+            _ => {
+                self.halt(hw);
+                self.brain.restart();
+                self.outcome = None;
+            }
         }
         self.state = RunState::Search;
         self.decide(hw);
     }
 
+    /// Stops both motors and forgets the motion queued.
+    fn halt<B: Board>(&mut self, hw: &mut B) {
+        for motor in [Motor::Left, Motor::Right] {
+            self.drives[motor as usize].halt();
+            hw.arm(motor, None);
+        }
+        self.current = [None; 2];
+        self.queue_len = 0;
+        self.taken = [0; 2];
+        self.decide_now = false;
+        self.next_move = None;
+        self.pending = None;
+        self.place = Place::Centre;
+        self.residual_nm = 0;
+        self.fast_table = false;
+    }
+
     /// The IR sample interrupt: the five receivers' codes (table 4.2).
     pub fn on_sensors(&mut self, levels: [u8; SENSORS]) {
         self.previous = core::mem::replace(&mut self.levels, levels);
+        let walls = [
+            levels[0] != SIDE_NONE,
+            levels[2] & FRONT_WALL != 0,
+            levels[4] != SIDE_NONE,
+        ];
+        for (seen, wall) in self.seen.iter_mut().zip(walls) {
+            *seen = *seen << 1 | wall as u16;
+        }
+        self.samples = self.samples.saturating_add(1).min(VOTE);
         self.align_on_front_wall();
         self.align_on_wall_edges();
+        self.confirm_pending();
         self.correct_posture();
     }
 
@@ -367,6 +465,9 @@ impl<'t> Firmware<'t> {
         let (tick, next) = self.drives[m].tick(self.table());
         if let Some(forward) = tick.pulse {
             hw.pulse(motor, forward);
+            if motor == Motor::Left {
+                self.odometer = self.odometer.wrapping_add(1);
+            }
         }
         if motor == Motor::Left {
             self.since_skip = self.since_skip.saturating_add(1);
@@ -431,11 +532,17 @@ impl<'t> Firmware<'t> {
         }
     }
 
+    /// The walls by the majority of the last [`VOTE`] samples (a tie is a
+    /// wall): a receiver that drops out or sees a glint for a moment does
+    /// not change the map.
     fn read_walls(&self) -> Walls {
+        let n = self.samples.max(1) as u32;
+        let window = if n >= 16 { u16::MAX } else { (1u16 << n) - 1 };
+        let wall = |i: usize| 2 * (self.seen[i] & window).count_ones() >= n;
         Walls {
-            left: self.levels[0] != SIDE_NONE,
-            front: self.levels[2] & FRONT_WALL != 0,
-            right: self.levels[4] != SIDE_NONE,
+            left: wall(0),
+            front: wall(1),
+            right: wall(2),
         }
     }
 
@@ -464,13 +571,28 @@ impl<'t> Firmware<'t> {
                 }
                 match decision {
                     Decision::Go(mv) => self.queue_move(mv, End::Cruise),
+                    Decision::Finished(outcome @ (Outcome::Lost | Outcome::Stuck)) => {
+                        // The map contradicts itself or the sensors: where
+                        // the mouse is is not known, so no half cell on to a
+                        // centre, but the shortest stop.
+                        self.outcome = Some(outcome);
+                        self.state = RunState::Homing;
+                        self.queue_brake();
+                    }
                     Decision::Finished(outcome) => {
                         self.outcome = Some(outcome);
                         self.state = RunState::Homing;
-                        self.queue_stop();
+                        if self.place == Place::Edge {
+                            self.queue_stop();
+                        }
                         if self.brain.position() == self.brain.start() {
-                            self.queue_pivot(Rel::Back);
-                            self.brain.turn_in_place(Rel::Back);
+                            // Face out again (entering, the mouse faces in;
+                            // set down by the handler, it already faces out).
+                            let turn = self.brain.heading().rel_to(self.brain.start_heading());
+                            if turn != Rel::Front {
+                                self.queue_pivot(turn);
+                                self.brain.turn_in_place(turn);
+                            }
                             self.facing_out = true;
                         }
                     }
@@ -658,6 +780,15 @@ impl<'t> Firmware<'t> {
         self.place = Place::Centre;
     }
 
+    /// A stop from cruise speed in the fewest steps the table allows.
+    fn queue_brake(&mut self) {
+        let (top, _) = self.cruise();
+        let v = self.cfg.search_speed as u64;
+        let steps = v * v / (2 * self.cfg.search_accel.max(1) as u64) + 1;
+        self.queue_straight(steps * self.cfg.step_nm as u64 / 1000, top, 0, false, false);
+        self.place = Place::Centre;
+    }
+
     /// A continuous 90° turn at the current speed, to (nearly) the next
     /// cell's edge: its radius is drawn in by the calibrated inset.
     fn queue_arc(&mut self, turn: Rel) {
@@ -755,6 +886,8 @@ impl<'t> Firmware<'t> {
     /// Starts the next queued leg of `motor`, or stops it.
     fn begin_next<B: Board>(&mut self, motor: Motor, hw: &mut B) {
         let m = motor as usize;
+        // A change still being confirmed belongs to the segment it was seen in.
+        self.pending = None;
         match self.take(m) {
             Some(seg) => {
                 if seg.align {
@@ -802,8 +935,11 @@ impl<'t> Firmware<'t> {
         // The diagonals see a front wall only once it is near (at the last
         // part of the cell that it closes).
         let diagonals = f & FRONT_EDGE == 0;
-        let close_l = diagonals && dl & DIAG_CLOSE != 0;
-        let close_r = diagonals && dr & DIAG_CLOSE != 0;
+        // Too close to a wall, the side sensor sees it near as well: a
+        // diagonal that says "close" alone is not believed (a stuck
+        // receiver, a glint).
+        let close_l = diagonals && dl & DIAG_CLOSE != 0 && l == SIDE_NEAR;
+        let close_r = diagonals && dr & DIAG_CLOSE != 0 && r == SIDE_NEAR;
         let steer_right = close_l || (r == SIDE_FAR && l != SIDE_FAR);
         let steer_left = close_r || (l == SIDE_FAR && r != SIDE_FAR);
         // The receivers are noisy: a correction needs the same request in
@@ -857,34 +993,106 @@ impl<'t> Firmware<'t> {
     /// On a straight, a side sensor that starts or stops seeing a wall is
     /// at a post's face, and a front sensor that first reports
     /// [`FRONT_EDGE`] is a known distance from the wall: the distance to
-    /// the next cell edge is then known, and the legs' remaining steps are
-    /// set to it (within 15 mm).
+    /// the next cell edge is then known. Once the change has held for
+    /// [`DEBOUNCE`] samples, the legs' remaining steps are set to it
+    /// (within 15 mm), less the steps made meanwhile.
     fn align_on_wall_edges(&mut self) {
+        let mut changed = [false; 3];
+        for (k, &i) in [0, 2, 4].iter().enumerate() {
+            let change = self.state_of(&self.previous, i) != self.state_of(&self.levels, i);
+            // Only a change from a state that had held counts: a sensor
+            // coming back from a dropout is not at a post.
+            changed[k] = change && self.held[k] >= DEBOUNCE;
+            self.held[k] = if change {
+                1
+            } else {
+                self.held[k].saturating_add(1)
+            };
+        }
         if !self.both(|s| s.straight && !s.align) {
             return;
         }
-        let seen = |codes: &[u8; SENSORS], i: usize| codes[i] != SIDE_NONE;
-        let mut edge_um = None;
-        for i in [0, 4] {
-            match (seen(&self.previous, i), seen(&self.levels, i)) {
-                (true, false) => edge_um = Some(self.cfg.edge_at_wall_end_um),
-                (false, true) => edge_um = Some(self.cfg.edge_at_wall_start_um),
-                _ => {}
+        for (k, i) in [(0, 0), (2, 4)] {
+            if changed[k] {
+                let edge = if self.state_of(&self.levels, i) {
+                    self.cfg.edge_at_wall_start_um
+                } else {
+                    self.cfg.edge_at_wall_end_um
+                };
+                self.watch(i, edge, false);
             }
         }
-        if self.levels[2] & FRONT_EDGE != 0 && self.previous[2] & FRONT_EDGE == 0 {
-            edge_um = Some(self.cfg.edge_at_front_um);
+        if changed[1] && self.state_of(&self.levels, 2) {
+            self.watch(2, self.cfg.edge_at_front_um, false);
         }
-        let Some(edge_um) = edge_um else { return };
+    }
+
+    /// What a sensor's code says for alignment: a wall seen (side
+    /// sensors), [`FRONT_EDGE`] (front).
+    fn state_of(&self, codes: &[u8; SENSORS], sensor: usize) -> bool {
+        if sensor == 2 {
+            codes[2] & FRONT_EDGE != 0
+        } else {
+            codes[sensor] != SIDE_NONE
+        }
+    }
+
+    /// A change of `sensor` to confirm; it replaces one still being
+    /// confirmed.
+    fn watch(&mut self, sensor: usize, distance_um: u32, stop: bool) {
+        self.pending = Some(Pending {
+            sensor,
+            distance_um,
+            odometer: self.odometer,
+            state: stop || self.state_of(&self.levels, sensor),
+            held: 0,
+            stop,
+        });
+    }
+
+    /// Counts a pending change's samples, drops it when its sensor no
+    /// longer agrees or its straight has ended, and applies it once it has
+    /// held for [`DEBOUNCE`] samples.
+    fn confirm_pending(&mut self) {
+        let Some(mut p) = self.pending else { return };
+        let holds = if p.stop {
+            self.levels[2] & FRONT_NEAR != 0 && self.both(|s| s.align)
+        } else {
+            self.both(|s| s.straight && !s.align)
+                && self.state_of(&self.levels, p.sensor) == p.state
+        };
+        if !holds {
+            if p.stop {
+                // A glint: the next "wall near" is watched again.
+                self.aligned = false;
+            }
+            self.pending = None;
+            return;
+        }
+        p.held += 1;
+        if p.held < DEBOUNCE {
+            self.pending = Some(p);
+            return;
+        }
+        self.pending = None;
         let step = self.cfg.step_nm as i64;
+        let moved = self.odometer.wrapping_sub(p.odometer) as i64 * step;
+        let left_now = p.distance_um as i64 * 1000 - moved;
+        if p.stop {
+            let left = ((left_now.max(0) + step / 2) / step).max(1) as u32;
+            for d in &mut self.drives {
+                d.set_remaining(left);
+            }
+            return;
+        }
         let cell_nm = self.cfg.cell_mm as i64 * 1_000_000;
         let left_nm = self.drives[0].remaining() as i64 * step;
         let to_edge = match left_nm % cell_nm {
             0 => cell_nm,
             r => r,
         };
-        let error = edge_um as i64 * 1000 - to_edge;
-        if error.abs() > 15_000_000 || left_nm + error < 0 {
+        let error = left_now - to_edge;
+        if left_now <= 0 || error.abs() > 15_000_000 || left_nm + error < 0 {
             return;
         }
         let shift = (error + error.signum() * step / 2) / step;
@@ -897,16 +1105,13 @@ impl<'t> Firmware<'t> {
     }
 
     /// On a stopping straight, the first "wall near" from the front sensor
-    /// fixes the distance left to the stop point.
+    /// (once confirmed) fixes the distance left to the stop point.
     fn align_on_front_wall(&mut self) {
         if self.aligned || self.levels[2] & FRONT_NEAR == 0 || !self.both(|s| s.align) {
             return;
         }
         self.aligned = true;
-        let left = self.steps(self.cfg.align_um as u64);
-        for d in &mut self.drives {
-            d.set_remaining(left);
-        }
+        self.watch(2, self.cfg.align_um, true);
     }
 }
 

@@ -7,7 +7,7 @@
 //! and the search tree for back-tracking, all in fixed arrays.
 
 use crate::flood::{StepMap, UNREACHABLE, Unknown};
-use crate::maze::{Cell, CellSet, Dir, MAX_CELLS, Maze, Rel, SizeError};
+use crate::maze::{Cell, CellSet, Dir, MAX_CELLS, Maze, Rel, Side, SizeError};
 use crate::path::{self, MotionLimits, TimePlan};
 
 /// A search strategy, selectable by name (see [`Strategy::from_name`]).
@@ -86,7 +86,26 @@ pub enum Outcome {
     /// The brain's own map leaves it no way on (it contradicts itself, as
     /// after lost steps or a faulty sensor); the mouse stops where it is.
     Stuck,
+    /// The walls seen contradict the map in [`LOST_CONFLICTS`] of the last
+    /// [`RECENT`] cells: the mouse is not where the brain believes (lost
+    /// steps, slip) or a sensor is faulty. The brain forgets the walls it
+    /// read in those cells and its dead-end marks; the mouse stops where it
+    /// is.
+    Lost,
+    /// At the start key the sensors did not see the start cell as the
+    /// rules build it (walls left and right, open ahead): a receiver is
+    /// stuck or blind. The mouse does not move (the run state machine's
+    /// check; the brain never ends so).
+    SensorFault,
 }
+
+/// Cells whose readings the brain keeps in mind to judge whether it is lost.
+pub const RECENT: usize = 4;
+
+/// Readings contradicting the map, among the last [`RECENT`] cells, that
+/// make the brain declare itself lost. One is resolved (the later reading
+/// wins: a false wall seen once is corrected when it is seen again).
+pub const LOST_CONFLICTS: u32 = 2;
 
 /// One move: turn by `turn`, then drive `cells` cells straight on.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -165,7 +184,13 @@ pub struct Brain {
     strategy: Strategy,
     pos: Cell,
     heading: Dir,
+    start_heading: Dir,
     phase: Phase,
+    /// One bit per cell sensed (newest lowest): its reading contradicted the map.
+    conflicts: u8,
+    /// The last cells sensed and the heading they were sensed with.
+    recent: [Option<(Cell, Dir)>; RECENT],
+    lost: bool,
     no_path: bool,
     cells_to_goal: Option<u32>,
     moves: u32,
@@ -201,7 +226,11 @@ impl Brain {
             strategy: config.strategy,
             pos: config.start,
             heading: config.heading,
+            start_heading: config.heading,
             phase: Phase::ToGoal,
+            conflicts: 0,
+            recent: [None; RECENT],
+            lost: false,
             no_path: false,
             cells_to_goal: None,
             moves: 0,
@@ -222,6 +251,11 @@ impl Brain {
     /// The start cell.
     pub fn start(&self) -> Cell {
         self.start
+    }
+
+    /// The heading at the start (facing the start cell's open side).
+    pub fn start_heading(&self) -> Dir {
+        self.start_heading
     }
 
     /// The cell the brain believes the mouse is in.
@@ -263,13 +297,68 @@ impl Brain {
 
     /// Records the walls seen from the current cell. The side behind the
     /// mouse is the one it came through, open unless it is the outer wall.
+    /// A reading that differs from what the map knew replaces it, and
+    /// counts towards [`Outcome::Lost`].
     pub fn sense(&mut self, walls: Walls) {
         let (pos, h) = (self.pos, self.heading);
-        self.maze.set_wall(pos, h.turn(Rel::Left), walls.left);
-        self.maze.set_wall(pos, h, walls.front);
-        self.maze.set_wall(pos, h.turn(Rel::Right), walls.right);
+        let mut conflict = false;
+        for (rel, wall) in [
+            (Rel::Left, walls.left),
+            (Rel::Front, walls.front),
+            (Rel::Right, walls.right),
+        ] {
+            let dir = h.turn(rel);
+            let before = self.maze.side(pos, dir);
+            conflict |= before != Side::Unknown && (before == Side::Wall) != wall;
+            self.maze.set_wall(pos, dir, wall);
+        }
+        self.conflicts = self.conflicts << 1 | conflict as u8;
+        self.recent.rotate_right(1);
+        self.recent[0] = Some((pos, h));
+        let window = (1u8 << RECENT) - 1;
+        if (self.conflicts & window).count_ones() >= LOST_CONFLICTS {
+            self.declare_lost();
+            return;
+        }
         self.mark_dead_end();
         self.mark_closed_loop();
+    }
+
+    /// The readings of the last cells cannot be trusted: forget them and
+    /// the dead-end marks (which may rest on them), and stop.
+    fn declare_lost(&mut self) {
+        self.lost = true;
+        self.forget_recent();
+    }
+
+    /// Forgets the walls read in the last cells and the dead-end marks.
+    fn forget_recent(&mut self) {
+        for (cell, h) in self.recent.iter_mut().filter_map(Option::take) {
+            for rel in [Rel::Left, Rel::Front, Rel::Right] {
+                self.maze.forget_wall(cell, h.turn(rel));
+            }
+        }
+        self.dead = CellSet::new();
+        self.conflicts = 0;
+    }
+
+    /// The handler has put the mouse back in the start cell, facing its
+    /// start heading (a touch, thesis §5): the map is kept, and the search
+    /// (or the runs) go on from there.
+    ///
+    /// Something went wrong before the touch, so the walls read in the last
+    /// cells are forgotten; when the known walls then no longer hold a path
+    /// to the goal, the search looks for the goal again.
+    pub fn restart(&mut self) {
+        self.forget_recent();
+        self.pos = self.start;
+        self.heading = self.start_heading;
+        self.lost = false;
+        self.no_path = false;
+        self.backtrack_to = None;
+        if self.phase != Phase::ToGoal && self.path_length(Unknown::Wall) == UNREACHABLE {
+            self.phase = Phase::ToGoal;
+        }
     }
 
     /// Chooses the next move and updates the believed position to where it
@@ -277,6 +366,18 @@ impl Brain {
     pub fn decide(&mut self) -> Decision {
         // Each pass either moves, finishes or changes phase; a phase is
         // entered at most once per decision, so this ends.
+        if self.lost {
+            return Decision::Finished(Outcome::Lost);
+        }
+        let decision = self.next_decision();
+        if decision == Decision::Finished(Outcome::Stuck) {
+            // The map contradicts itself: the last readings are suspect.
+            self.forget_recent();
+        }
+        decision
+    }
+
+    fn next_decision(&mut self) -> Decision {
         for _ in 0..8 {
             let rel = match self.phase {
                 Phase::Done => return Decision::Finished(self.outcome()),
@@ -566,9 +667,14 @@ impl Brain {
         }
         if self.strategy == Strategy::Dfs {
             // Back-track along the path, one cell at a time.
+            // At the root (the start, as after a touch) the rest of the
+            // frontier is reached over known cells.
             return match self.parent(self.pos) {
                 Some(dir) => Some(self.heading.rel_to(dir)),
-                None => self.give_up(),
+                None => {
+                    let frontier = self.frontier();
+                    self.step_to_known(&frontier)
+                }
             };
         }
         // Centripetal: go back to the last branch cell that still has an
