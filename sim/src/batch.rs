@@ -174,10 +174,12 @@ pub fn run_loaded(loaded: &Loaded, path: &str) -> Line {
 
 /// The kind of a failure, for counting: the judge's word for it.
 fn failure_kind(failure: &str) -> &'static str {
-    const KINDS: [(&str, &str); 8] = [
+    const KINDS: [(&str, &str); 10] = [
         ("crash", "crash"),
-        ("lost", "lost"),
         ("stuck", "stuck"),
+        ("the search ended: lost", "lost"),
+        ("the search ended: stuck", "stuck"),
+        ("the search ended: sensor fault", "sensor fault"),
         ("time limit", "time limit"),
         ("interrupted", "interrupted"),
         ("the search", "search unfinished"),

@@ -133,11 +133,11 @@ fn bare_run(loaded: &Loaded, report: &TwinReport) -> f64 {
     let start = cell_pose(file.start, file.start_heading());
     let mut world = World::new(Some(file), robot, start, dt);
     let ir_every = robot.ir.period_us as f64 * 1e-6;
-    let ir = IrSensors::new(&robot.ir);
+    let ir = IrSensors::new(&robot.ir, 0.0);
     let path = &report.trajectory;
-    // The path's samples are 10 ms apart, the first at 10 ms.
+    // The path's samples are 10 ms apart, the first (the start) at 0.
     let target = |t: f64| {
-        let k = t / 0.01 - 1.0;
+        let k = t / 0.01;
         let i = (k.floor().max(0.0) as usize).min(path.len().saturating_sub(1));
         let (a, b) = (
             path.get(i).copied().unwrap_or(start),

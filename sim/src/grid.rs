@@ -107,6 +107,8 @@ pub fn outcome_str(o: Outcome) -> &'static str {
         Outcome::Solved => "solved",
         Outcome::NoPath => "no path",
         Outcome::Stuck => "stuck",
+        Outcome::Lost => "lost",
+        Outcome::SensorFault => "sensor fault",
     }
 }
 

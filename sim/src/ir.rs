@@ -42,8 +42,10 @@ pub struct IrSensors {
 }
 
 impl IrSensors {
-    /// The sensors of a robot file (checked: five, noise ≥ 0).
-    pub fn new(ir: &Ir) -> IrSensors {
+    /// The sensors of a robot file (checked: five, noise ≥ 0), with
+    /// `extra_noise_mm` RMS added in quadrature (a fault).
+    pub fn new(ir: &Ir, extra_noise_mm: f64) -> IrSensors {
+        let noise_m = ir.noise_mm.hypot(extra_noise_mm) / 1000.0;
         IrSensors {
             emitters: ir
                 .sensors
@@ -59,7 +61,7 @@ impl IrSensors {
                     thresholds: s.thresholds_mm.iter().map(|t| t / 1000.0).collect(),
                 })
                 .collect(),
-            noise: Normal::new(0.0, ir.noise_mm / 1000.0).expect("noise checked finite and ≥ 0"),
+            noise: Normal::new(0.0, noise_m).expect("noise checked finite and ≥ 0"),
         }
     }
 

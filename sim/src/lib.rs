@@ -8,7 +8,8 @@
 //! - [`robot`], [`scene`]: the RON robot and scene files ([`ron_file`] reads them).
 //! - [`world`]: the rapier2d maze and body; [`tyre`]: friction impulses;
 //!   [`stepper`]: rotors following step pulses; [`mouse`]: all three together;
-//!   [`ir`]: the IR sensors as parry ray casts.
+//!   [`ir`]: the IR sensors as parry ray casts; [`fault`]: faults injected
+//!   on the board's side.
 //! - [`twin`]: the physics twin (event clock, firmware, judge).
 //! - [`checks`]: physics validation against first principles.
 //! - [`record`]: what a run's logs receive; [`mcap_log`] writes them to
@@ -21,6 +22,7 @@ pub mod batch;
 pub mod bench;
 pub mod checks;
 pub mod compare;
+pub mod fault;
 pub mod generate;
 pub mod grid;
 pub mod ir;

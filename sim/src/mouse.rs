@@ -45,6 +45,8 @@ pub struct Mouse {
     inv_mass: f64,
     inv_inertia: f64,
     wheel_limit: f64,
+    /// Fraction of the tyres' μ the floor gives now (a fault lowers it).
+    grip: f64,
     skids: [((f64, f64), f64); 2],
     dt: f64,
     time: f64,
@@ -81,6 +83,7 @@ impl Mouse {
             inv_mass: 1.0 / robot.mass_kg,
             inv_inertia: 1.0 / robot.yaw_inertia_kg_m2,
             wheel_limit: robot.tyre_mu * robot.wheel_load_n(),
+            grip: 1.0,
             skids: [skid(0), skid(1)],
             dt,
             time: 0.0,
@@ -122,6 +125,26 @@ impl Mouse {
         })
     }
 
+    /// Sets the fraction of the tyres' μ the floor gives, from the next
+    /// physics step on.
+    pub fn set_grip(&mut self, grip: f64) {
+        self.grip = grip;
+    }
+
+    /// The handler's touch: the mouse picked up and set down at rest at
+    /// `pose`, its rotors at rest on their last step, at time `t_s`.
+    pub fn place(&mut self, pose: Pose, t_s: f64) {
+        self.world.place(pose);
+        for r in &mut self.rotors {
+            r.settle();
+        }
+        for b in &mut self.brushes {
+            b.deflection = Vector2::zeros();
+        }
+        self.time = t_s;
+        self.prepare();
+    }
+
     /// Steps lost by both motors so far.
     pub fn lost_steps(&self) -> u64 {
         self.rotors.iter().map(Rotor::lost_steps).sum()
@@ -153,7 +176,7 @@ impl Mouse {
         let wheel = |side: f64| Contact {
             offset: offset((0.0, side * self.half_track)),
             roll,
-            limit: self.wheel_limit,
+            limit: self.wheel_limit * self.grip,
         };
         let skid = |(at, limit): ((f64, f64), f64)| Contact {
             offset: offset(at),

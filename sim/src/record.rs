@@ -106,6 +106,14 @@ pub enum Event {
     LostSteps(u64),
     /// The chassis touched a wall.
     Contact,
+    /// A fault began (what it is).
+    Fault(String),
+    /// The mouse is farther than the twin allows from where the firmware
+    /// believes it is (mm from that cell's edge, as it decides).
+    Mislocalised(f64),
+    /// The handler's touch number n: the mouse is back at the start, and
+    /// why it was picked up.
+    Touch(u32, String),
     /// The competition ended; why, if it failed.
     End(Option<String>),
 }
@@ -128,6 +136,15 @@ impl Event {
             Event::RunStart(kind) => (Level::Info, format!("{kind} run start")),
             Event::Goal(kind, time) => (Level::Info, format!("{kind} run goal in {time:.3} s")),
             Event::Contact => (Level::Warning, "wall contact".into()),
+            Event::Fault(what) => (Level::Warning, format!("fault: {what}")),
+            Event::Mislocalised(mm) => (
+                Level::Warning,
+                format!("mislocalised: {mm:.0} mm from the edge the firmware believes in"),
+            ),
+            Event::Touch(n, why) => (
+                Level::Warning,
+                format!("touch {n}: put back at the start after {why}"),
+            ),
             Event::LostSteps(n) => (Level::Warning, format!("{n} steps lost")),
             Event::End(None) => (Level::Info, "run end".into()),
             Event::End(Some(why)) => (Level::Error, format!("run end: {why}")),

@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 use firmware_core::Strategy;
 use serde::{Deserialize, Serialize};
 
+use crate::fault::Faults;
 use crate::mazefile::{self, MazeFile};
 use crate::robot::Robot;
 use crate::ron_file::{self, RonError};
@@ -37,6 +38,16 @@ pub struct Scene {
     pub start_error: (f64, f64, f64),
     /// Physics steps per second.
     pub physics_hz: f64,
+    /// Times the handler may touch the mouse (IEEE rules, thesis §5): after
+    /// a crash, a stall, or a stop the firmware makes when it finds itself
+    /// lost, the mouse is put back in the start cell and the start key
+    /// pressed; the firmware keeps its map, and later runs lose the 10 s
+    /// bonus. 0: the first such failure ends the competition.
+    #[serde(default)]
+    pub touches: u8,
+    /// Faults injected on the board's side (none by default).
+    #[serde(default)]
+    pub faults: Faults,
 }
 
 /// A scene with its maze and robot loaded.
@@ -106,6 +117,7 @@ pub fn load(path: &Path) -> Result<Loaded, SceneError> {
     let (scene, strategy) = Scene::parse(path, &text)?;
     let dir = path.parent().unwrap_or(Path::new("."));
     let robot = Robot::read(&dir.join(&scene.robot))?;
+    scene.faults.check(path, &text, &robot)?;
     let maze = mazefile::read(&dir.join(&scene.maze))?;
     Ok(Loaded {
         path: path.to_path_buf(),

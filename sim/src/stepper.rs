@@ -107,6 +107,15 @@ impl Rotor {
         }
     }
 
+    /// At rest on the last step commanded, with no pulses coming (the
+    /// mouse lifted and set down); the steps lost so far stay counted.
+    pub fn settle(&mut self) {
+        *self = Rotor {
+            lost: self.lost,
+            ..Rotor::default()
+        };
+    }
+
     /// Steps lost so far.
     pub fn lost_steps(&self) -> u64 {
         self.lost

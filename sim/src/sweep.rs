@@ -119,8 +119,13 @@ pub fn apply(base: &Loaded, combo: &[(String, String)]) -> Result<Loaded, String
     };
     let robot =
         Robot::parse(&label("robot"), &as_ron(&robot, "robot")?).map_err(|e| e.to_string())?;
+    let scene_text = as_ron(&scene, "scene")?;
     let (scene, strategy) =
-        Scene::parse(&label("scene"), &as_ron(&scene, "scene")?).map_err(|e| e.to_string())?;
+        Scene::parse(&label("scene"), &scene_text).map_err(|e| e.to_string())?;
+    scene
+        .faults
+        .check(&label("scene"), &scene_text, &robot)
+        .map_err(|e| e.to_string())?;
     let mut loaded = base.clone();
     loaded.robot = robot;
     loaded.scene = scene;

@@ -18,8 +18,9 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
+use crate::fault::{Injected, Injector};
 use crate::grid::search_config;
-use crate::ir::IrSensors;
+use crate::ir::{IrSensors, Reading};
 use crate::mouse::Mouse;
 use crate::record::{Event, Frame, Recorder, RunInfo};
 use crate::scene::Loaded;
@@ -30,8 +31,15 @@ const CRASH_CONTACT_S: f64 = 0.1;
 /// Longest the mouse may stand still while the firmware drives, s.
 const STUCK_S: f64 = 3.0;
 /// Farthest the mouse may be from where the firmware believes it is when
-/// it decides, m.
+/// it decides before the twin reports it mislocalised, m.
 const LOST_M: f64 = 0.045;
+/// How long the handler's touch takes (pick up, set down, start key), s.
+const TOUCH_S: f64 = 5.0;
+/// Below this speed (and a yaw rate that moves the chassis' corners as
+/// little) the mouse is at rest, m/s.
+const REST_M_S: f64 = 0.001;
+/// How long the mouse must stay so slow to be at rest, s.
+const REST_S: f64 = 0.05;
 
 /// Why a twin run could not start.
 #[derive(Debug, thiserror::Error)]
@@ -55,8 +63,11 @@ pub struct RunReport {
     /// 90° turns (a 180° turn counts 2).
     pub turns: u32,
     /// IEEE score: run time + maze time (to the run's end) / 30, less 10 s
-    /// when the mouse was never touched.
+    /// when the mouse was never touched before the run.
     pub score_s: f64,
+    /// Whether the handler had touched the mouse before the run (it then
+    /// has no 10 s bonus).
+    pub touched: bool,
     /// Wall contacts begun during the run.
     pub contacts: u32,
     /// Motor steps lost during the run.
@@ -94,13 +105,21 @@ pub struct TwinReport {
     pub peak_lateral_mu_g: f64,
     /// Sides the firmware's map records differently from the real maze.
     pub map_errors: u32,
+    /// Times the handler touched the mouse (put it back at the start).
+    pub touches: u32,
+    /// When the mouse was first farther than 45 mm from where the firmware
+    /// believed it was, s (it may have recovered since).
+    pub mislocalised_s: Option<f64>,
+    /// What the scene's faults injected.
+    pub injected: Injected,
     /// Whether every fast run drove the cells of the brain's fast-run plan.
     pub fast_path_followed: Option<bool>,
     /// Why the competition failed, if it did.
     pub failure: Option<String>,
     /// Best run score, s.
     pub best_score_s: Option<f64>,
-    /// Axle positions every 10 ms (x, y, heading), for pictures and logs.
+    /// Axle positions (x, y, heading): the start, then every 10 ms; for
+    /// pictures and logs.
     #[serde(skip)]
     pub trajectory: Vec<Pose>,
     /// The firmware's map of the maze at the end.
@@ -116,9 +135,11 @@ impl TwinReport {
     }
 }
 
-/// The board side: step pulses to the rotors, timers on the event clock.
+/// The board side: step pulses to the rotors (through the drivers'
+/// faults), timers on the event clock.
 struct Hw<'m> {
     mouse: &'m mut Mouse,
+    faults: Injector,
     due: [Option<u64>; 2],
     now: u64,
     hz: f64,
@@ -129,8 +150,11 @@ impl Board for Hw<'_> {
     fn pulse(&mut self, motor: Motor, forward: bool) {
         // The rotors are integrated up to each pulse, so that it lands on
         // its tick; between pulses nothing changes what drives them.
-        self.mouse.advance_rotors(self.now as f64 / self.hz);
-        self.mouse.pulse(motor, forward);
+        let t = self.now as f64 / self.hz;
+        self.mouse.advance_rotors(t);
+        if !self.faults.drops(motor, t) {
+            self.mouse.pulse(motor, forward);
+        }
     }
     fn arm(&mut self, motor: Motor, counts: Option<u32>) {
         self.due[motor as usize] = counts.map(|c| self.now + c.max(1) as u64);
@@ -150,6 +174,7 @@ struct Judge {
     lateral_window: std::collections::VecDeque<f64>,
     contacts: u32,
     lost_at_start: u64,
+    touches: u32,
 }
 
 impl Judge {
@@ -160,6 +185,28 @@ impl Judge {
         let r = q.round();
         ((q - r).abs() < 1.0 / 3.0).then(|| (r as i64).rem_euclid(4))
     }
+}
+
+/// The IR interrupt at rest before the start key (from power-up, or while
+/// the handler sets the mouse down) at time `t_s`: the firmware then has a
+/// full vote of samples. Returns the last readings.
+fn sample_at_rest(
+    fw: &mut Firmware,
+    hw: &mut Hw,
+    ir: &IrSensors,
+    rng: &mut ChaCha8Rng,
+    t_s: f64,
+    events: &mut Vec<(f64, Event)>,
+) -> [Reading; 5] {
+    let mut readings = [Reading::default(); 5];
+    for _ in 0..16 {
+        readings = ir.sample(&hw.mouse.world, hw.mouse.pose(), rng);
+        for what in hw.faults.corrupt(t_s, &mut readings) {
+            events.push((t_s, Event::Fault(what)));
+        }
+        fw.on_sensors(readings.map(|r| r.code));
+    }
+    readings
 }
 
 /// The run state as reports name it.
@@ -248,7 +295,7 @@ pub fn run_with(loaded: &Loaded, mut options: Options) -> Result<TwinReport, Twi
     (pose.x, pose.y) = pose.apply((along / 1000.0, across / 1000.0));
     pose.heading += turn.to_radians();
     let mut mouse = Mouse::new(Some(file), robot, pose, dt);
-    let ir = IrSensors::new(&robot.ir);
+    let ir = IrSensors::new(&robot.ir, scene.faults.ir_noise_mm);
     let mut rng = ChaCha8Rng::seed_from_u64(scene.seed);
     let mu_g = robot.tyre_mu * crate::robot::G;
 
@@ -270,6 +317,9 @@ pub fn run_with(loaded: &Loaded, mut options: Options) -> Result<TwinReport, Twi
         peak_slip_m_s: 0.0,
         peak_lateral_mu_g: 0.0,
         map_errors: 0,
+        touches: 0,
+        mislocalised_s: None,
+        injected: Injected::default(),
         fast_path_followed: None,
         failure: None,
         best_score_s: None,
@@ -279,6 +329,7 @@ pub fn run_with(loaded: &Loaded, mut options: Options) -> Result<TwinReport, Twi
 
     let mut hw = Hw {
         mouse: &mut mouse,
+        faults: Injector::new(&scene.faults, robot, scene.seed),
         due: [None; 2],
         now: 0,
         hz: f as f64,
@@ -301,9 +352,8 @@ pub fn run_with(loaded: &Loaded, mut options: Options) -> Result<TwinReport, Twi
     let mut logged_steps: Option<firmware_core::StepMap> = None;
     let mut logged_lost = 0u64;
     let mut events: Vec<(f64, Event)> = Vec::new();
-    let first = ir.sample(&hw.mouse.world, pose, &mut rng);
-    let mut last_ir = first;
-    fw.on_sensors(first.map(|r| r.code));
+    let start_pose = pose;
+    let mut last_ir = sample_at_rest(&mut fw, &mut hw, &ir, &mut rng, 0.0, &mut events);
     fw.start(&mut hw);
     fw.poll(&mut hw);
 
@@ -318,7 +368,11 @@ pub fn run_with(loaded: &Loaded, mut options: Options) -> Result<TwinReport, Twi
     let mut history = std::collections::VecDeque::new();
     let mut before_fast: Option<firmware_core::Brain> = None;
 
-    while fw.state() != RunState::Done && report.failure.is_none() {
+    report.trajectory.push(pose);
+    // Once the firmware is done the mouse is watched until it is at rest.
+    let mut at_rest = false;
+    let mut still_for: Option<f64> = None;
+    while !at_rest && report.failure.is_none() {
         let end = hw.now - hw.now % phys_ticks + phys_ticks;
         loop {
             let next = [hw.due[0], hw.due[1], Some(next_ir)]
@@ -338,7 +392,13 @@ pub fn run_with(loaded: &Loaded, mut options: Options) -> Result<TwinReport, Twi
             }
             if next_ir == next {
                 let p = hw.mouse.pose();
-                let readings = ir.sample(&hw.mouse.world, p, &mut rng);
+                let mut readings = ir.sample(&hw.mouse.world, p, &mut rng);
+                let t = next as f64 / f as f64;
+                for what in hw.faults.corrupt(t, &mut readings) {
+                    if logging {
+                        events.push((t, Event::Fault(what)));
+                    }
+                }
                 fw.on_sensors(readings.map(|r| r.code));
                 last_ir = readings;
                 next_ir += ir_ticks;
@@ -347,6 +407,7 @@ pub fn run_with(loaded: &Loaded, mut options: Options) -> Result<TwinReport, Twi
         }
         hw.now = end;
         hw.mouse.advance_rotors(end as f64 / f as f64);
+        hw.mouse.set_grip(hw.faults.grip(end as f64 / f as f64));
         let sample = hw.mouse.step();
         step_index += 1;
         let t = end as f64 / f as f64;
@@ -411,6 +472,9 @@ pub fn run_with(loaded: &Loaded, mut options: Options) -> Result<TwinReport, Twi
         report.peak_slip_m_s = report.peak_slip_m_s.max(slip);
         report.peak_lateral_mu_g = report.peak_lateral_mu_g.max(lateral);
 
+        // What makes the handler touch the mouse, or else ends the
+        // competition: a crash or a stall.
+        let mut trouble = None;
         // Wall contacts.
         let touching = hw.mouse.world.touching();
         match (touching, touching_since) {
@@ -425,7 +489,7 @@ pub fn run_with(loaded: &Loaded, mut options: Options) -> Result<TwinReport, Twi
                 }
             }
             (true, Some(since)) if t - since > CRASH_CONTACT_S => {
-                report.failure = Some(format!(
+                trouble = Some(format!(
                     "crash: pressed on a wall for over {CRASH_CONTACT_S} s at ({:.3}, {:.3}) m, t = {t:.2} s, {}",
                     p.x,
                     p.y,
@@ -441,7 +505,7 @@ pub fn run_with(loaded: &Loaded, mut options: Options) -> Result<TwinReport, Twi
         if moved > 0.005 || (p.heading - still_since.1.heading).abs() > 0.05 {
             still_since = (t, p);
         } else if t - still_since.0 > STUCK_S {
-            report.failure = Some(format!(
+            trouble = Some(format!(
                 "stuck at ({:.3}, {:.3}) m, t = {t:.2} s, {}",
                 p.x,
                 p.y,
@@ -498,14 +562,13 @@ pub fn run_with(loaded: &Loaded, mut options: Options) -> Result<TwinReport, Twi
                         .to_degrees()
                 );
             }
+            // Not a failure in itself: the firmware may notice and stop, or
+            // find its way again.
             if off > LOST_M {
-                report.failure = Some(format!(
-                    "lost: the firmware believes it is entering ({}, {}) but the mouse is {:.0} mm from that edge, t = {t:.2} s, {}",
-                    cell.x,
-                    cell.y,
-                    off * 1000.0,
-                    state_name(fw.state())
-                ));
+                report.mislocalised_s.get_or_insert(t);
+                if logging {
+                    events.push((t, Event::Mislocalised(off * 1000.0)));
+                }
             }
         }
 
@@ -559,6 +622,7 @@ pub fn run_with(loaded: &Loaded, mut options: Options) -> Result<TwinReport, Twi
                     cells: 0,
                     turns: 0,
                     score_s: 0.0,
+                    touched: judge.touches > 0,
                     contacts: 0,
                     lost_steps: 0,
                     peak_slip_m_s: 0.0,
@@ -566,12 +630,18 @@ pub fn run_with(loaded: &Loaded, mut options: Options) -> Result<TwinReport, Twi
                 });
                 judge.lost_at_start = lost;
             }
+            // Back in the start cell without reaching the goal (as after a
+            // touch): that run has no time.
+            if cell == Some(file.start) {
+                judge.current = None;
+            }
             if let Some(run) = &mut judge.current {
                 run.cells += 1;
                 if cell.is_some_and(|c| file.goals.contains(c)) {
                     run.time_s = t - run.start_s;
                     run.lost_steps = lost - judge.lost_at_start;
-                    run.score_s = run.time_s + t / 30.0 - 10.0;
+                    let bonus = if run.touched { 0.0 } else { 10.0 };
+                    run.score_s = run.time_s + t / 30.0 - bonus;
                     if logging {
                         events.push((t, Event::Goal(run.kind, run.time_s)));
                     }
@@ -591,6 +661,58 @@ pub fn run_with(loaded: &Loaded, mut options: Options) -> Result<TwinReport, Twi
         }
         judge.heading_q = q;
 
+        // The handler's touch: after a crash, a stall, or a stop the
+        // firmware made (lost, stuck), while touches and time are left.
+        if fw.state() == RunState::Done {
+            let ((vx, vy), yaw_rate) = hw.mouse.world.velocity();
+            let still = vx.hypot(vy) < REST_M_S && yaw_rate.abs() < REST_M_S / 0.05;
+            let since = *still_for.get_or_insert(t);
+            if !still {
+                still_for = None;
+            }
+            at_rest = still && t - since >= REST_S;
+        }
+        let stopped = at_rest && matches!(fw.outcome(), Some(Outcome::Lost | Outcome::Stuck));
+        let why = trouble.or_else(|| {
+            stopped.then(|| {
+                let o = fw.outcome().map_or("", crate::grid::outcome_str);
+                format!("the firmware stopped ({o}) at t = {t:.2} s")
+            })
+        });
+        if let Some(why) = why {
+            let back = end + (TOUCH_S * f as f64) as u64;
+            if judge.touches < scene.touches as u32 && back < limit_ticks {
+                judge.touches += 1;
+                if logging {
+                    events.push((t, Event::Touch(judge.touches, why)));
+                }
+                hw.now = back;
+                let t = back as f64 / f as f64;
+                hw.mouse.place(start_pose, t);
+                hw.due = [None; 2];
+                last_ir = sample_at_rest(&mut fw, &mut hw, &ir, &mut rng, t, &mut events);
+                next_ir = back + ir_ticks;
+                fw.start(&mut hw);
+                // A fast run to come is planned from the brain at the start.
+                before_fast = Some(fw.brain().clone());
+                last_state = fw.state();
+                fw.poll(&mut hw);
+                judge.current = None;
+                judge.cell = Some(file.start);
+                judge.heading_q = Judge::quarter(start_pose.heading).unwrap_or(0);
+                touching_since = None;
+                still_since = (t, start_pose);
+                history.clear();
+                believed = (fw.brain().position(), fw.brain().heading());
+                plan = None;
+                at_rest = false;
+                still_for = None;
+                continue;
+            } else if !stopped {
+                report.failure = Some(why);
+            }
+        }
+
         if options.stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
             report.failure = Some(format!("interrupted at t = {t:.2} s"));
         }
@@ -608,6 +730,8 @@ pub fn run_with(loaded: &Loaded, mut options: Options) -> Result<TwinReport, Twi
     let t_end = hw.now as f64 / f as f64;
     report.maze_time_s = t_end;
     report.contacts = judge.contacts;
+    report.touches = judge.touches;
+    report.injected = hw.faults.injected().clone();
     report.lost_steps = hw.mouse.lost_steps();
     report.outcome = fw.outcome().map(crate::grid::outcome_str);
     report.known_walls = fw.brain().maze().clone();
@@ -633,6 +757,12 @@ pub fn run_with(loaded: &Loaded, mut options: Options) -> Result<TwinReport, Twi
                 Some("the search ended without entering the goal".into())
             }
             Some(Outcome::Solved) => None,
+            Some(Outcome::SensorFault) => Some(
+                "the search ended: sensor fault (at the start key the sensors did not see walls \
+                 left and right and an opening ahead, as the rules build the start cell: a \
+                 receiver is stuck, or the maze's start cell breaks that rule)"
+                    .into(),
+            ),
             Some(o) => Some(format!("the search ended: {}", crate::grid::outcome_str(o))),
             None => Some("the search did not finish in the time limit".into()),
         };

@@ -238,6 +238,14 @@ impl World {
         body.set_angvel(yaw_rate as Real, true);
     }
 
+    /// Puts the mouse at `pose`, at rest.
+    pub fn place(&mut self, pose: Pose) {
+        let body = &mut self.physics.bodies[self.body];
+        body.set_position(Pose2::new(v2(pose.x, pose.y), pose.heading as Real), true);
+        body.set_linvel(Vector::ZERO, true);
+        body.set_angvel(0.0, true);
+    }
+
     /// One physics step.
     pub fn step(&mut self) {
         self.physics.step();

@@ -168,7 +168,7 @@ fn run_fails_with_a_located_message_on_a_bad_scene_and_non_zero_on_no_path() {
     let maze = dir.join("walled.txt");
     std::fs::write(
         &maze,
-        "o---o---o---o---o\n|   |           |\no   o   o---o   o\n|   |   | G |   |\no   o   o---o   o\n| S             |\no---o---o---o---o\n",
+        "o---o---o---o---o\n|   |           |\no   o   o---o   o\n|   |   | G |   |\no   o   o---o   o\n| S |           |\no---o---o---o---o\n",
     )
     .unwrap();
     let o = mousetwin(&["run", "--maze", maze.to_str().unwrap()]);
@@ -274,7 +274,7 @@ fn batch_records_every_maze_even_bad_ones_and_shards_split_the_list() {
     // A goal walled off, and a file that is not a maze.
     std::fs::write(
         mazes.join("walled.txt"),
-        "o---o---o---o---o\n|   |           |\no   o   o---o   o\n|   |   | G |   |\no   o   o---o   o\n| S             |\no---o---o---o---o\n",
+        "o---o---o---o---o\n|   |           |\no   o   o---o   o\n|   |   | G |   |\no   o   o---o   o\n| S |           |\no---o---o---o---o\n",
     )
     .unwrap();
     std::fs::write(mazes.join("broken.txt"), "o---o\n| S x\n").unwrap();

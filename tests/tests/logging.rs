@@ -86,8 +86,9 @@ fn a_recorded_run_reads_back_with_every_channel_and_the_final_wall_map() {
     }
     assert_eq!(counts.len(), CHANNELS.len(), "{counts:?}");
 
-    // One frame every 10 ms of simulated time, on every per-frame channel.
-    let frames = report.trajectory.len() as u64;
+    // One frame every 10 ms of simulated time, on every per-frame channel
+    // (the trajectory also holds the start pose).
+    let frames = report.trajectory.len() as u64 - 1;
     for topic in [
         "/mouse/pose",
         "/firmware/pose",

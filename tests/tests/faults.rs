@@ -1,0 +1,262 @@
+//! Faults injected on the board's side of the default scene, and what the
+//! firmware and the twin make of them: the mouse finishes, or it stops on
+//! its own without touching a wall, and the report says what happened.
+
+use firmware_core::{Dir, Maze, Side, StepMap};
+use mousetwin::fault::{Dropped, Faults, Glints, Slippery, Stuck};
+use mousetwin::record::{Event, Frame, Recorder, RunInfo};
+use mousetwin::scene::{self, Loaded};
+use mousetwin::twin::{self, Options, TwinReport};
+
+fn with(faults: Faults, touches: u8) -> Loaded {
+    let mut loaded = scene::builtin();
+    loaded.scene.faults = faults;
+    loaded.scene.touches = touches;
+    loaded
+}
+
+fn run(faults: Faults, touches: u8) -> TwinReport {
+    twin::run(&with(faults, touches)).unwrap()
+}
+
+/// The competition went as without faults: solved, a fast run on the
+/// plan, no wall touched, the firmware's map right wherever it knows it.
+fn assert_clean(r: &TwinReport) {
+    assert_eq!(r.failure, None);
+    assert_eq!(r.outcome, Some("solved"));
+    assert_eq!(r.fast_path_followed, Some(true));
+    assert_eq!(r.contacts, 0);
+    assert_eq!(r.map_errors, 0);
+}
+
+/// The mouse stopped by itself: the firmware ended the search for a reason
+/// it can name, no wall was pressed on, and the mouse is at rest.
+fn assert_stopped_safely(r: &TwinReport, outcomes: &[&str]) {
+    let outcome = r.outcome.expect("the firmware ended the search");
+    assert!(outcomes.contains(&outcome), "{outcome}: {:?}", r.failure);
+    assert_eq!(
+        r.failure.as_deref(),
+        Some(format!("the search ended: {outcome}").as_str())
+    );
+    assert!(
+        !r.failure.as_deref().unwrap_or("").contains("crash"),
+        "{:?}",
+        r.failure
+    );
+    // The twin watches the mouse to rest once the firmware is done.
+    let [a, .., b] = &r.trajectory[r.trajectory.len() - 4..] else {
+        unreachable!()
+    };
+    let moved = (a.x - b.x).hypot(a.y - b.y);
+    assert!(moved < 1e-4, "still moving: {moved} m in the last 30 ms");
+}
+
+#[test]
+fn ir_noise_and_dropouts_leave_the_map_right_and_the_run_clean() {
+    let r = run(
+        Faults {
+            ir_noise_mm: 4.0,
+            ir_dropout: 0.05,
+            ..Faults::default()
+        },
+        0,
+    );
+    // About one sample in twenty of each of five sensors, at 833 Hz.
+    let samples = r.maze_time_s * 833.0 * 5.0;
+    let share = r.injected.dropouts as f64 / samples;
+    assert!((0.04..0.06).contains(&share), "{share}");
+    assert_clean(&r);
+}
+
+#[test]
+fn false_walls_seen_for_a_moment_do_not_change_the_map() {
+    let r = run(
+        Faults {
+            glints: Some(Glints {
+                every_s: 1.0,
+                for_ms: 30.0,
+            }),
+            ..Faults::default()
+        },
+        0,
+    );
+    assert!(r.injected.glints > 80, "{:?}", r.injected);
+    assert_clean(&r);
+}
+
+fn stuck(sensor: &str, on: bool, from_s: f64) -> Faults {
+    Faults {
+        stuck: vec![Stuck {
+            sensor: sensor.into(),
+            on,
+            from_s,
+        }],
+        ..Faults::default()
+    }
+}
+
+#[test]
+fn a_receiver_stuck_from_power_up_keeps_the_mouse_at_the_start() {
+    for (sensor, on) in [("U1", false), ("U5", false), ("U3", true)] {
+        let r = run(stuck(sensor, on, 0.0), 0);
+        assert_eq!(r.outcome, Some("sensor fault"), "{sensor}");
+        assert!(r.runs.is_empty());
+        let (first, last) = (r.trajectory[0], *r.trajectory.last().unwrap());
+        assert!(r.maze_time_s < 0.1, "{sensor}: {} s", r.maze_time_s);
+        assert!(
+            (first.x - last.x).hypot(first.y - last.y) < 1e-4,
+            "{sensor} moved"
+        );
+    }
+}
+
+#[test]
+fn a_wall_receiver_that_sticks_during_the_search_stops_the_mouse_safely() {
+    for (sensor, on) in [("U1", true), ("U5", false), ("U3", true)] {
+        let r = run(stuck(sensor, on, 20.0), 0);
+        assert!(r.injected.stuck_samples > 0);
+        assert_stopped_safely(&r, &["lost", "stuck"]);
+    }
+}
+
+#[test]
+fn a_diagonal_receiver_stuck_on_is_outvoted_by_its_side_sensor() {
+    let r = run(stuck("U2", true, 20.0), 0);
+    assert_clean(&r);
+}
+
+#[test]
+fn steps_dropped_for_a_whole_cell_make_the_firmware_find_itself_lost() {
+    let faults = Faults {
+        dropped_steps: vec![Dropped {
+            at_s: 20.0,
+            motor: "both".into(),
+            // 180 mm at 0.785 mm a step: the mouse is a cell behind.
+            steps: 229,
+        }],
+        ..Faults::default()
+    };
+    let r = run(faults, 0);
+    assert_eq!(r.injected.dropped_steps, 2 * 229);
+    // The twin saw it off as soon as it decided at the next cell edge…
+    let off = r.mislocalised_s.expect("the twin reports the mouse off");
+    assert!((20.0..22.0).contains(&off), "{off}");
+    // …and the firmware noticed from the walls, and stopped.
+    assert_stopped_safely(&r, &["lost"]);
+}
+
+#[test]
+fn slip_beyond_the_posture_correction_is_noticed_and_the_mouse_stops() {
+    // A tenth of the grip for the first 10 s: the wheels spin as the mouse
+    // sets off (0.79 m/s² against 0.69 m/s²), and it falls behind.
+    let faults = Faults {
+        slippery: vec![Slippery {
+            from_s: 0.0,
+            for_s: 10.0,
+            grip: 0.1,
+        }],
+        ..Faults::default()
+    };
+    let r = run(faults, 0);
+    assert!(r.peak_slip_m_s > 0.3);
+    assert!(r.mislocalised_s.is_some());
+    assert_stopped_safely(&r, &["lost", "stuck"]);
+}
+
+/// Records the firmware's known sides at each map change, and the touches.
+#[derive(Default)]
+struct Known {
+    maps: Vec<(f64, usize)>,
+    touches: Vec<f64>,
+}
+
+impl Recorder for Known {
+    fn begin(&mut self, _: &RunInfo) {}
+    fn frame(&mut self, _: &Frame) {}
+    fn walls(&mut self, t_s: f64, maze: &Maze) {
+        let known = maze
+            .cells()
+            .flat_map(|c| Dir::ALL.map(|d| maze.side(c, d)))
+            .filter(|&s| s != Side::Unknown)
+            .count();
+        self.maps.push((t_s, known));
+    }
+    fn steps(&mut self, _: f64, _: &Maze, _: &StepMap) {}
+    fn event(&mut self, t_s: f64, event: &Event) {
+        if let Event::Touch(..) = event {
+            self.touches.push(t_s);
+        }
+    }
+    fn finish(&mut self) -> anyhow::Result<()> {
+        Ok(())
+    }
+}
+
+#[test]
+fn a_touch_puts_the_mouse_back_the_firmware_keeps_its_map_and_the_bonus_is_lost() {
+    // 40 steps dropped on the left wheel turn the mouse 25° into a wall.
+    let faults = Faults {
+        dropped_steps: vec![Dropped {
+            at_s: 20.0,
+            motor: "left".into(),
+            steps: 40,
+        }],
+        ..Faults::default()
+    };
+    let without = run(faults.clone(), 0);
+    assert!(
+        without
+            .failure
+            .as_deref()
+            .unwrap_or("")
+            .starts_with("crash"),
+        "{:?}",
+        without.failure
+    );
+
+    let mut known = Known::default();
+    let r = twin::run_with(
+        &with(faults, 3),
+        Options {
+            recorders: vec![&mut known],
+            ..Options::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(r.failure, None);
+    assert_eq!(r.touches, 1);
+    assert_eq!(known.touches.len(), 1);
+    // The map is kept: at most the walls of the last four cells (3 sides
+    // each, counted from both cells) are forgotten at the touch.
+    let t = known.touches[0];
+    let before = known.maps.iter().rev().find(|m| m.0 <= t).unwrap().1;
+    let after = known.maps.iter().find(|m| m.0 > t).unwrap().1;
+    assert!(before > 100, "{before} sides known at the touch");
+    assert!(after + 4 * 3 * 2 >= before, "{before} → {after}");
+    // Runs after the touch are timed from the start again, without the
+    // 10 s bonus: score = run time + maze time / 30.
+    let fast = r.runs.last().unwrap();
+    assert_eq!(fast.kind, "fast");
+    assert!(fast.touched);
+    let end = fast.start_s + fast.time_s;
+    assert!((fast.score_s - (fast.time_s + end / 30.0)).abs() < 1e-9);
+    assert!(r.runs.iter().all(|run| run.start_s > t && run.touched));
+}
+
+#[test]
+fn touches_run_out_and_a_mouse_that_stays_lost_ends_at_rest() {
+    let faults = Faults {
+        dropped_steps: vec![Dropped {
+            at_s: 20.0,
+            motor: "both".into(),
+            steps: 229,
+        }],
+        ..Faults::default()
+    };
+    // A cell off for a long time, the mouse wrote walls into the wrong
+    // cells; the brain forgets only the last four at each touch, so it
+    // finds itself lost again until the handler's touches are spent.
+    let r = run(faults, 2);
+    assert_eq!(r.touches, 2);
+    assert_stopped_safely(&r, &["lost"]);
+}
