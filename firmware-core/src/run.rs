@@ -1207,4 +1207,57 @@ mod tests {
         // 90 mm is 114.6 steps; the decision comes LOOKAHEAD steps early.
         assert_eq!(hw.steps[0], 115 - LOOKAHEAD as i64);
     }
+
+    #[test]
+    fn walls_are_the_majority_of_the_last_sixteen_samples() {
+        let tables = Tables::new(&CFG);
+        for (dropouts, fault) in [(0, false), (8, false), (9, true)] {
+            let mut fw = corridor_firmware(&tables);
+            let mut hw = Bench::default();
+            // The left receiver drops out in `dropouts` of 16 samples.
+            for k in 0..16 {
+                let left = if k < dropouts { SIDE_NONE } else { SIDE_NEAR };
+                fw.on_sensors([left, 0, 0, 0, SIDE_NEAR]);
+            }
+            fw.start(&mut hw);
+            let want = if fault {
+                (RunState::Done, Some(Outcome::SensorFault))
+            } else {
+                (RunState::Search, None)
+            };
+            assert_eq!((fw.state(), fw.outcome()), want, "{dropouts} dropouts");
+            // A faulty start arms no motor.
+            assert_eq!(hw.armed.iter().any(Option::is_some), !fault);
+        }
+    }
+
+    #[test]
+    fn the_start_key_during_a_run_is_a_touch_and_the_search_goes_on_from_the_start() {
+        let tables = Tables::new(&CFG);
+        let mut fw = corridor_firmware(&tables);
+        let mut hw = Bench::default();
+        fw.on_sensors([SIDE_NEAR, 0, 0, 0, SIDE_NEAR]);
+        fw.start(&mut hw);
+        let mut ticks = 0;
+        while fw.brain().position() == Cell::new(0, 0) && ticks < 100_000 {
+            for m in [Motor::Left, Motor::Right] {
+                fw.on_timer(m, &mut hw);
+            }
+            fw.poll(&mut hw);
+            ticks += 1;
+        }
+        assert_eq!(fw.brain().position(), Cell::new(0, 1));
+        // The handler puts it back: at the start, facing north, searching
+        // on (the walls of the last cells read are forgotten, see Brain::restart).
+        fw.start(&mut hw);
+        assert_eq!(fw.state(), RunState::Search);
+        assert_eq!(fw.brain().heading(), Dir::North);
+        let maze = fw.brain().maze();
+        assert_eq!(maze.side(Cell::new(0, 0), Dir::West), crate::Side::Wall);
+        assert_eq!(
+            fw.brain().position(),
+            Cell::new(0, 1),
+            "it has decided again"
+        );
+    }
 }

@@ -976,4 +976,83 @@ mod tests {
         }
         assert_eq!(b.position(), Cell::new(7, 7));
     }
+
+    /// A corridor north from (0, 0): walls left and right, open ahead.
+    const CORRIDOR: Walls = Walls {
+        left: true,
+        front: false,
+        right: true,
+    };
+
+    #[test]
+    fn one_reading_against_the_map_is_resolved_by_the_later_one() {
+        let mut b = brain(Strategy::FloodFrl, 0, 0, Dir::North);
+        b.sense(CORRIDOR);
+        assert_eq!(b.maze().side(Cell::new(0, 0), Dir::East), Side::Wall);
+        // Back at (0, 0) the east side reads open this time.
+        b.sense(Walls {
+            right: false,
+            ..CORRIDOR
+        });
+        assert_eq!(b.maze().side(Cell::new(0, 0), Dir::East), Side::Open);
+        assert!(matches!(b.decide(), Decision::Go(_)));
+    }
+
+    #[test]
+    fn readings_against_the_map_in_two_of_four_cells_mean_lost() {
+        let mut b = brain(Strategy::FloodFrl, 0, 0, Dir::North);
+        b.sense(CORRIDOR);
+        // The outer wall on the left reads open: one conflict.
+        b.sense(Walls {
+            left: false,
+            ..CORRIDOR
+        });
+        assert!(matches!(b.decide(), Decision::Go(_)));
+        let at = b.position();
+        b.sense(CORRIDOR);
+        // Back in (0, 0) facing north again: its east wall now reads open.
+        b.restart();
+        b.sense(Walls {
+            left: false,
+            ..CORRIDOR
+        });
+        b.sense(Walls {
+            right: false,
+            ..CORRIDOR
+        });
+        assert_eq!(b.decide(), Decision::Finished(Outcome::Lost));
+        // The cells read while lost are forgotten, the outer wall is kept.
+        assert_eq!(b.maze().side(Cell::new(0, 0), Dir::East), Side::Unknown);
+        assert_eq!(b.maze().side(Cell::new(0, 0), Dir::West), Side::Wall);
+        // A touch puts it back at the start, and the search goes on.
+        b.restart();
+        assert_eq!((b.position(), b.heading()), (Cell::new(0, 0), Dir::North));
+        b.sense(CORRIDOR);
+        assert!(matches!(b.decide(), Decision::Go(_)));
+        assert_ne!(at, Cell::new(0, 0));
+    }
+
+    #[test]
+    fn depth_first_search_goes_on_from_the_start_after_a_touch() {
+        let mut b = brain(Strategy::Dfs, 0, 0, Dir::North);
+        // Six cells up a corridor.
+        for _ in 0..6 {
+            b.sense(CORRIDOR);
+            assert!(matches!(b.decide(), Decision::Go(_)));
+        }
+        // Picked up and put back at the start: the last four cells read
+        // are forgotten, (0, 1) is still known and has nothing new, and
+        // the start has no parent to back-track to; the frontier beyond
+        // is reached over known cells.
+        b.restart();
+        b.sense(CORRIDOR);
+        assert_eq!(
+            b.decide(),
+            Decision::Go(Move {
+                turn: Rel::Front,
+                cells: 1
+            })
+        );
+        assert_eq!(b.phase(), Phase::ToGoal);
+    }
 }
