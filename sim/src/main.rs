@@ -813,6 +813,19 @@ fn print_twin(r: &twin::TwinReport) {
             None => "-",
         }
     );
+    let i = &r.injected;
+    if r.touches > 0 || *i != Default::default() || r.mislocalised_s.is_some() {
+        println!(
+            "faults: {} dropouts, {} glints, {} stuck samples, {} steps dropped; mislocalised: {}; touches: {}",
+            i.dropouts,
+            i.glints,
+            i.stuck_samples,
+            i.dropped_steps,
+            r.mislocalised_s
+                .map_or("no".into(), |t| format!("from t = {t:.2} s")),
+            r.touches
+        );
+    }
     match &r.failure {
         None => println!("result: ok"),
         Some(f) => println!("result: FAILED: {f}"),

@@ -43,15 +43,16 @@ pub enum RonError {
 impl RonError {
     /// An error on `field` of the RON `text` read from `path`.
     pub fn field(path: &Path, text: &str, field: &'static str, expected: String) -> RonError {
-        let line = text
-            .lines()
-            .position(|l| {
-                let l = l.trim_start();
-                !l.starts_with("//")
-                    && l.starts_with(field)
-                    && l[field.len()..].trim_start().starts_with(':')
+        // The field's name as a word followed by a colon, outside comments.
+        let names = |l: &str| {
+            let code = l.split("//").next().unwrap_or("");
+            code.match_indices(field).any(|(i, _)| {
+                let before = code[..i].chars().next_back();
+                !before.is_some_and(|c| c.is_alphanumeric() || c == '_')
+                    && code[i + field.len()..].trim_start().starts_with(':')
             })
-            .map_or(1, |i| i + 1);
+        };
+        let line = text.lines().position(names).map_or(1, |i| i + 1);
         RonError::Field {
             file: path.to_path_buf(),
             line,

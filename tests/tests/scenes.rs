@@ -112,3 +112,49 @@ fn a_missing_maze_file_is_reported_with_its_path() {
     assert!(e.contains("twin-2013.txt"), "{e}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+const FAULTY: &str = include_str!("../../scenes/faulty-board.ron");
+
+/// The error a scene's fault options give, checked against the default robot.
+fn fault_error(text: &str) -> String {
+    let robot = scene::builtin().robot;
+    match Scene::parse(Path::new("f.ron"), text) {
+        Err(e) => e.to_string(),
+        Ok((s, _)) => s
+            .faults
+            .check(Path::new("f.ron"), text, &robot)
+            .unwrap_err()
+            .to_string(),
+    }
+}
+
+#[test]
+fn bad_fault_options_are_named_with_their_line_and_what_was_expected() {
+    let line_of = |text: &str, what: &str| text.lines().position(|l| l.contains(what)).unwrap() + 1;
+
+    let text = FAULTY.replace("stuck: [],", "stuck: [(sensor: \"U9\", on: true)],");
+    let e = fault_error(&text);
+    let want = format!("f.ron:{}: field `sensor`", line_of(&text, "sensor: \"U9\""));
+    assert!(e.starts_with(&want), "{e}");
+    assert!(e.contains("U1, U2, U3, U4, U5"), "{e}");
+
+    let text = FAULTY.replace("ir_dropout: 0.02", "ir_dropout: 1.5");
+    let e = fault_error(&text);
+    let want = format!(
+        "f.ron:{}: field `ir_dropout`",
+        line_of(&text, "ir_dropout:")
+    );
+    assert!(e.starts_with(&want), "{e}");
+    assert!(e.contains("from 0 to 1"), "{e}");
+
+    let text = FAULTY.replace("motor: \"left\"", "motor: \"middle\"");
+    assert!(fault_error(&text).contains("\"left\", \"right\" or \"both\""));
+
+    let text = FAULTY.replace("ir_dropout:", "ir_dropouts:");
+    let e = fault_error(&text);
+    assert!(e.contains("ir_dropouts"), "{e}");
+    assert!(
+        e.starts_with(&format!("f.ron:{}:", line_of(&text, "ir_dropouts"))),
+        "{e}"
+    );
+}
