@@ -79,7 +79,7 @@ pub struct Line {
     /// Whether the maze has a path from the start to the goal.
     pub solvable: Option<bool>,
     /// Whether the competition went cleanly: solved, a fast run on the
-    /// plan, no wall contact, no lost step.
+    /// plan, no wall contact, no lost step, no touch.
     pub clean: bool,
     /// Why not, if it did not (a read error, a refused maze, a crash …).
     pub failure: Option<String>,
@@ -93,6 +93,10 @@ pub struct Line {
     pub contacts: u32,
     /// Steps lost.
     pub lost_steps: u64,
+    /// The handler's touches.
+    pub touches: u32,
+    /// When the mouse was first far from where the firmware believed, s.
+    pub mislocalised_s: Option<f64>,
     /// Largest tyre slip speed, m/s.
     pub peak_slip_m_s: f64,
     /// Largest lateral acceleration over μ·g.
@@ -124,6 +128,8 @@ pub fn failed(path: String, why: String) -> Line {
         best_score_s: None,
         contacts: 0,
         lost_steps: 0,
+        touches: 0,
+        mislocalised_s: None,
         peak_slip_m_s: 0.0,
         peak_lateral_mu_g: 0.0,
         maze_time_s: 0.0,
@@ -152,17 +158,19 @@ pub fn run_loaded(loaded: &Loaded, path: &str) -> Line {
     };
     match twin::run(loaded) {
         Ok(r) => {
-            line.clean = r.ok() && r.contacts == 0 && r.lost_steps == 0;
-            line.failure = match (&r.failure, r.contacts, r.lost_steps) {
-                (Some(f), _, _) => Some(f.clone()),
-                (None, 0, 0) => None,
-                (None, c, l) => Some(format!("{c} wall contacts, {l} lost steps")),
+            line.clean = r.ok() && r.contacts == 0 && r.lost_steps == 0 && r.touches == 0;
+            line.failure = match (&r.failure, r.contacts, r.lost_steps, r.touches) {
+                (Some(f), ..) => Some(f.clone()),
+                (None, 0, 0, 0) => None,
+                (None, c, l, t) => Some(format!("{c} wall contacts, {l} lost steps, {t} touches")),
             };
             line.outcome = r.outcome;
             line.runs = r.runs.iter().map(run_line).collect();
             line.best_score_s = r.best_score_s;
             line.contacts = r.contacts;
             line.lost_steps = r.lost_steps;
+            line.touches = r.touches;
+            line.mislocalised_s = r.mislocalised_s;
             line.peak_slip_m_s = r.peak_slip_m_s;
             line.peak_lateral_mu_g = r.peak_lateral_mu_g;
             line.maze_time_s = r.maze_time_s;

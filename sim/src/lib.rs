@@ -1,11 +1,12 @@
 //! mousetwin: a digital twin of the thesis' stepper-motor micromouse.
 //!
-//! - [`mazefile`]: reading and writing maze files.
+//! - [`mazefile`]: reading and writing maze files; [`robot`], [`scene`]:
+//!   the RON robot and scene files ([`ron_file`] reads them). These four
+//!   are the `mousetwin-files` crate, re-exported.
 //! - [`validate`]: the rules of a legal classic maze.
 //! - [`generate`]: the project's own legal mazes from a seed.
 //! - [`grid`]: the grid twin (the firmware brain on a discrete maze).
 //! - [`compare`]: algorithms over many mazes, with summaries.
-//! - [`robot`], [`scene`]: the RON robot and scene files ([`ron_file`] reads them).
 //! - [`world`]: the rapier2d maze and body; [`tyre`]: friction impulses;
 //!   [`stepper`]: rotors following step pulses; [`mouse`]: all three together;
 //!   [`ir`]: the IR sensors as parry ray casts; [`fault`]: faults injected
@@ -26,21 +27,19 @@ pub mod fault;
 pub mod generate;
 pub mod grid;
 pub mod ir;
-pub mod mazefile;
 pub mod mcap_log;
 pub mod mouse;
 pub mod picture;
 pub mod record;
 pub mod rerun_log;
-pub mod robot;
-pub mod ron_file;
-pub mod scene;
 pub mod stepper;
 pub mod sweep;
 pub mod twin;
 pub mod tyre;
 pub mod validate;
 pub mod world;
+
+pub use mousetwin_files::{mazefile, robot, ron_file, scene};
 
 use firmware_core::MotionLimits;
 

@@ -208,7 +208,8 @@ enum MazeCommand {
         input: PathBuf,
         /// Output file (standard output when absent).
         output: Option<PathBuf>,
-        /// Output format (default: from the output extension, else mazefiles).
+        /// Output format: mazefiles, kerikun, map or num (default: from the
+        /// output extension, else mazefiles).
         #[arg(long)]
         to: Option<Format>,
     },

@@ -57,7 +57,7 @@ o---o---o---o---o
 o   o   o---o   o
 |   |   | G |   |
 o   o   o---o   o
-| S             |
+| S |           |
 o---o---o---o---o
 ",
         "walled.txt",
@@ -68,6 +68,32 @@ o---o---o---o---o
     assert_eq!(r.outcome, Some("no path"));
     assert!(r.failure.unwrap().contains("no path"));
     assert_eq!(r.contacts, 0);
+}
+
+#[test]
+fn a_start_cell_that_breaks_the_rules_is_refused_at_the_start_key() {
+    // The start cell is open ahead and to the right: the firmware's check
+    // of its sensors (walls left and right, open ahead) fails, and the
+    // message says that the maze may be the cause.
+    let mut loaded = scene::builtin();
+    loaded.maze = mazefile::parse(
+        "\
+o---o---o---o---o
+|               |
+o   o   o---o   o
+|   |   | G     |
+o   o   o---o   o
+| S             |
+o---o---o---o---o
+",
+        "open-start.txt",
+        Format::Mazefiles,
+    )
+    .unwrap();
+    let r = twin::run(&loaded).unwrap();
+    assert_eq!(r.outcome, Some("sensor fault"));
+    assert!(r.failure.unwrap().contains("start cell breaks that rule"));
+    assert!(r.runs.is_empty());
 }
 
 #[test]

@@ -39,7 +39,7 @@ impl MazeFile {
 }
 
 /// The file formats the twin reads.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Format {
     /// micromouseonline/mazefiles text: `o` posts, `---` and `|` walls.
     Mazefiles,
@@ -49,6 +49,21 @@ pub enum Format {
     Map,
     /// mms `.num`: one line `X Y N E S W` per cell, 1 = wall.
     Num,
+}
+
+impl std::str::FromStr for Format {
+    type Err = String;
+
+    /// The format's name: `mazefiles`, `kerikun`, `map` or `num`.
+    fn from_str(name: &str) -> Result<Format, String> {
+        match name {
+            "mazefiles" => Ok(Format::Mazefiles),
+            "kerikun" => Ok(Format::Kerikun),
+            "map" => Ok(Format::Map),
+            "num" => Ok(Format::Num),
+            _ => Err(format!("`{name}`: expected mazefiles, kerikun, map or num")),
+        }
+    }
 }
 
 impl Format {

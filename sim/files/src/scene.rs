@@ -78,9 +78,9 @@ pub enum SceneError {
 
 /// The built-in default scene's name.
 pub const DEFAULT: &str = "scenes/default.ron";
-const DEFAULT_SCENE: &str = include_str!("../../scenes/default.ron");
-const DEFAULT_ROBOT: &str = include_str!("../../scenes/robots/thesis-stepper.ron");
-const DEFAULT_MAZE: &str = include_str!("../../scenes/mazes/twin-2013.txt");
+const DEFAULT_SCENE: &str = include_str!("../../../scenes/default.ron");
+const DEFAULT_ROBOT: &str = include_str!("../../../scenes/robots/thesis-stepper.ron");
+const DEFAULT_MAZE: &str = include_str!("../../../scenes/mazes/twin-2013.txt");
 
 impl Scene {
     /// Parses and checks scene text; `path` names it in errors.

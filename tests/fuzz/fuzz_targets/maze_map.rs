@@ -1,0 +1,11 @@
+//! The mms `.map` reader never panics.
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+use mousetwin_files::mazefile::{self, Format};
+
+fuzz_target!(|data: &[u8]| {
+    if let Ok(text) = std::str::from_utf8(data) {
+        let _ = mazefile::parse(text, "fuzz.map", Format::Map);
+    }
+});
