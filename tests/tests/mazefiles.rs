@@ -236,3 +236,31 @@ fn no_single_character_change_makes_a_reader_panic() {
         }
     }
 }
+
+#[test]
+fn the_start_cell_is_never_a_goal() {
+    // A 'G' on the start cell (found by the kerikun fuzz target: written
+    // back, the start's 'S' hid the goal and the maze read differently).
+    let text = "+---+---+---+---+\n| G         |   |\n+---+---+---+---+\n";
+    let e = mazefile::parse(text, "g.maze", Format::Kerikun).unwrap_err();
+    assert_eq!((e.line, e.column), (2, 3), "{e}");
+    assert!(
+        e.to_string()
+            .contains("elsewhere than the start cell (0, 0)"),
+        "{e}"
+    );
+    // With no 'G', the centre less the start is the goal; a 2 × 2 maze
+    // writes and reads back the same.
+    let two = "o---o---o\n|       |\no   o---o\n| S     |\no---o---o\n";
+    let m = parse(two, Format::Mazefiles).unwrap();
+    assert_eq!(m.goals.len(), 3);
+    assert!(!m.goals.contains(m.start));
+    let again = parse(&mazefile::to_mazefiles(&m).unwrap(), Format::Mazefiles).unwrap();
+    assert_eq!(
+        (again.maze, again.start, again.goals),
+        (m.maze, m.start, m.goals)
+    );
+    // A 1 × 1 maze has no goal but its start.
+    let e = parse("o---o\n| S |\no---o\n", Format::Mazefiles).unwrap_err();
+    assert!(e.to_string().contains("1 × 1 has no other"), "{e}");
+}

@@ -18,7 +18,7 @@ pub struct MazeFile {
     pub maze: Maze,
     /// The start cell (`S`, else (0, 0)).
     pub start: Cell,
-    /// The goal cells (`G`, else the centre cells).
+    /// The goal cells (`G`, else the centre cells); never the start.
     pub goals: CellSet,
     /// False when the file leaves a gap in the outer wall (the model closes it).
     pub enclosed: bool,
@@ -236,6 +236,8 @@ fn parse_grid(text: &str, file: &str, format: Format) -> Result<MazeFile, ParseE
     let mut maze = Maze::new(width, height).expect("size checked above");
     let mut start = None;
     let mut goals = CellSet::new();
+    // Where each 'G' is: a goal may not be the start cell.
+    let mut marks = Vec::new();
     let mut enclosed = true;
     let vertical = |c: char, line: usize, col: usize| -> Result<Side, ParseError> {
         match (format, c) {
@@ -348,22 +350,59 @@ fn parse_grid(text: &str, file: &str, format: Format) -> Result<MazeFile, ParseE
                             "one start cell 'S' (found a second)",
                         ));
                     }
-                    'G' => goals.insert(cell),
+                    'G' => {
+                        goals.insert(cell);
+                        marks.push((cell, line_no(i), 4 * x + 3));
+                    }
                     _ => {}
                 }
             }
         }
     }
+    let start = start.unwrap_or(Cell::new(0, 0));
+    if let Some(&(c, line, column)) = marks.iter().find(|m| m.0 == start) {
+        return Err(err(
+            file,
+            line,
+            column,
+            format!(
+                "a goal 'G' elsewhere than the start cell ({}, {})",
+                c.x, c.y
+            ),
+        ));
+    }
     if goals.is_empty() {
-        goals = centre(width, height);
+        goals = default_goals(file, width, height, start)?;
     }
     Ok(MazeFile {
         name: file.to_string(),
         maze,
-        start: start.unwrap_or(Cell::new(0, 0)),
+        start,
         goals,
         enclosed,
     })
+}
+
+/// The goal when a file marks none: the centre cells, less the start.
+fn default_goals(
+    file: &str,
+    width: usize,
+    height: usize,
+    start: Cell,
+) -> Result<CellSet, ParseError> {
+    let mut goals = centre(width, height);
+    goals.remove(start);
+    if goals.is_empty() {
+        return Err(err(
+            file,
+            0,
+            0,
+            format!(
+                "a maze whose centre is not only its start cell ({width} × {height} has no other)"
+            ),
+        ));
+    }
+    Ok(goals)
 }
 
 fn apply(maze: &mut Maze, cell: Cell, dir: Dir, side: Side) {
@@ -474,7 +513,7 @@ fn parse_num(text: &str, file: &str) -> Result<MazeFile, ParseError> {
         name: file.to_string(),
         maze,
         start: Cell::new(0, 0),
-        goals: centre(width, height),
+        goals: default_goals(file, width, height, Cell::new(0, 0))?,
         enclosed,
     })
 }
