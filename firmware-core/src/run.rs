@@ -405,18 +405,17 @@ impl<'t> Firmware<'t> {
         }
         match (self.state, self.outcome) {
             (RunState::Idle, _) => {}
-            (_, Some(Outcome::Solved)) => {
-                // Back at the start, facing out: the next fast run.
-                self.halt(hw);
-                self.brain.restart();
-                self.state = RunState::Homing;
-                self.facing_out = true;
-                return;
-            }
             (_, Some(Outcome::NoPath)) => return,
             _ => {
                 self.halt(hw);
                 self.brain.restart();
+                if self.outcome == Some(Outcome::Solved) && self.brain.phase() == Phase::Done {
+                    // Back at the start, facing out: the next fast run.
+                    self.state = RunState::Homing;
+                    self.facing_out = true;
+                    return;
+                }
+                // The search goes on (the restart may have reopened it).
                 self.outcome = None;
             }
         }

@@ -107,8 +107,9 @@ impl Rotor {
         }
     }
 
-    /// At rest on the last step commanded, with no pulses coming (the
-    /// mouse lifted and set down); the steps lost so far stay counted.
+    /// At rest on its field, the angle and the step count back at zero,
+    /// no pulses coming (the mouse lifted and set down); the steps lost so
+    /// far stay counted.
     pub fn settle(&mut self) {
         *self = Rotor {
             lost: self.lost,

@@ -125,18 +125,22 @@ fn a_diagonal_receiver_stuck_on_is_outvoted_by_its_side_sensor() {
     assert_clean(&r);
 }
 
-#[test]
-fn steps_dropped_for_a_whole_cell_make_the_firmware_find_itself_lost() {
-    let faults = Faults {
+/// `steps` pulses to `motor` dropped 20 s into the search.
+fn dropped(motor: &str, steps: u32) -> Faults {
+    Faults {
         dropped_steps: vec![Dropped {
             at_s: 20.0,
-            motor: "both".into(),
-            // 180 mm at 0.785 mm a step: the mouse is a cell behind.
-            steps: 229,
+            motor: motor.into(),
+            steps,
         }],
         ..Faults::default()
-    };
-    let r = run(faults, 0);
+    }
+}
+
+#[test]
+fn steps_dropped_for_a_whole_cell_make_the_firmware_find_itself_lost() {
+    // 180 mm at 0.785 mm a step: the mouse is a cell behind.
+    let r = run(dropped("both", 229), 0);
     assert_eq!(r.injected.dropped_steps, 2 * 229);
     // The twin saw it off as soon as it decided at the next cell edge…
     let off = r.mislocalised_s.expect("the twin reports the mouse off");
@@ -195,14 +199,7 @@ impl Recorder for Known {
 #[test]
 fn a_touch_puts_the_mouse_back_the_firmware_keeps_its_map_and_the_bonus_is_lost() {
     // 40 steps dropped on the left wheel turn the mouse 25° into a wall.
-    let faults = Faults {
-        dropped_steps: vec![Dropped {
-            at_s: 20.0,
-            motor: "left".into(),
-            steps: 40,
-        }],
-        ..Faults::default()
-    };
+    let faults = dropped("left", 40);
     let without = run(faults.clone(), 0);
     assert!(
         without
@@ -245,14 +242,7 @@ fn a_touch_puts_the_mouse_back_the_firmware_keeps_its_map_and_the_bonus_is_lost(
 
 #[test]
 fn touches_run_out_and_a_mouse_that_stays_lost_ends_at_rest() {
-    let faults = Faults {
-        dropped_steps: vec![Dropped {
-            at_s: 20.0,
-            motor: "both".into(),
-            steps: 229,
-        }],
-        ..Faults::default()
-    };
+    let faults = dropped("both", 229);
     // A cell off for a long time, the mouse wrote walls into the wrong
     // cells; the brain forgets only the last four at each touch, so it
     // finds itself lost again until the handler's touches are spent.
