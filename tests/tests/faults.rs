@@ -250,3 +250,18 @@ fn touches_run_out_and_a_mouse_that_stays_lost_ends_at_rest() {
     assert_eq!(r.touches, 2);
     assert_stopped_safely(&r, &["lost"]);
 }
+
+#[test]
+fn the_shipped_faulty_board_scene_gives_the_same_run_twice() {
+    let path = mousetwin_tests::repo_root().join("scenes/faulty-board.ron");
+    let loaded = scene::load(&path).unwrap();
+    let a = twin::run(&loaded).unwrap();
+    let b = twin::run(&loaded).unwrap();
+    assert_eq!(
+        serde_json::to_string(&a).unwrap(),
+        serde_json::to_string(&b).unwrap()
+    );
+    // It recovers from its crash with one touch, as its comment says.
+    assert_eq!((a.touches, a.failure.as_deref()), (1, None));
+    assert!(a.injected.dropouts > 0 && a.injected.glints > 0);
+}
