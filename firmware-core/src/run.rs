@@ -536,7 +536,11 @@ impl<'t> Firmware<'t> {
     /// not change the map.
     fn read_walls(&self) -> Walls {
         let n = self.samples.max(1) as u32;
-        let window = if n >= 16 { u16::MAX } else { (1u16 << n) - 1 };
+        let window = if n >= VOTE as u32 {
+            u16::MAX
+        } else {
+            (1u16 << n) - 1
+        };
         let wall = |i: usize| 2 * (self.seen[i] & window).count_ones() >= n;
         Walls {
             left: wall(0),

@@ -184,7 +184,9 @@ pub fn run_loaded(loaded: &Loaded, path: &str) -> Line {
 fn failure_kind(failure: &str) -> &'static str {
     const KINDS: [(&str, &str); 10] = [
         ("crash", "crash"),
-        ("stuck", "stuck"),
+        // "stuck at …": the twin saw a stall (the firmware drove, the
+        // mouse stood); "the search ended: stuck": the firmware stopped.
+        ("stuck", "stall"),
         ("the search ended: lost", "lost"),
         ("the search ended: stuck", "stuck"),
         ("the search ended: sensor fault", "sensor fault"),

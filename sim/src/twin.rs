@@ -189,20 +189,23 @@ impl Judge {
 
 /// The IR interrupt at rest before the start key (from power-up, or while
 /// the handler sets the mouse down) at time `t_s`: the firmware then has a
-/// full vote of samples. Returns the last readings.
+/// full vote of samples. Returns the last readings; the faults begun go to
+/// `events` when the run is logged.
 fn sample_at_rest(
     fw: &mut Firmware,
     hw: &mut Hw,
     ir: &IrSensors,
     rng: &mut ChaCha8Rng,
     t_s: f64,
-    events: &mut Vec<(f64, Event)>,
+    events: Option<&mut Vec<(f64, Event)>>,
 ) -> [Reading; 5] {
+    let mut events = events;
     let mut readings = [Reading::default(); 5];
     for _ in 0..16 {
         readings = ir.sample(&hw.mouse.world, hw.mouse.pose(), rng);
-        for what in hw.faults.corrupt(t_s, &mut readings) {
-            events.push((t_s, Event::Fault(what)));
+        let begun = hw.faults.corrupt(t_s, &mut readings);
+        if let Some(events) = events.as_deref_mut() {
+            events.extend(begun.into_iter().map(|what| (t_s, Event::Fault(what))));
         }
         fw.on_sensors(readings.map(|r| r.code));
     }
@@ -353,7 +356,14 @@ pub fn run_with(loaded: &Loaded, mut options: Options) -> Result<TwinReport, Twi
     let mut logged_lost = 0u64;
     let mut events: Vec<(f64, Event)> = Vec::new();
     let start_pose = pose;
-    let mut last_ir = sample_at_rest(&mut fw, &mut hw, &ir, &mut rng, 0.0, &mut events);
+    let mut last_ir = sample_at_rest(
+        &mut fw,
+        &mut hw,
+        &ir,
+        &mut rng,
+        0.0,
+        logging.then_some(&mut events),
+    );
     fw.start(&mut hw);
     fw.poll(&mut hw);
 
@@ -690,7 +700,14 @@ pub fn run_with(loaded: &Loaded, mut options: Options) -> Result<TwinReport, Twi
                 let t = back as f64 / f as f64;
                 hw.mouse.place(start_pose, t);
                 hw.due = [None; 2];
-                last_ir = sample_at_rest(&mut fw, &mut hw, &ir, &mut rng, t, &mut events);
+                last_ir = sample_at_rest(
+                    &mut fw,
+                    &mut hw,
+                    &ir,
+                    &mut rng,
+                    t,
+                    logging.then_some(&mut events),
+                );
                 next_ir = back + ir_ticks;
                 fw.start(&mut hw);
                 // A fast run to come is planned from the brain at the start.
