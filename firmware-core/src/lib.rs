@@ -3,37 +3,45 @@
 //!
 //! `#![no_std]`, no allocation, integers only in the maze logic, and no
 //! knowledge of any simulator: a board (real or twin) senses walls and
-//! drives the moves this crate decides.
+//! drives the moves this crate decides. The data flows
+//! maze → brain → motion → board:
 //!
+//! - [`board`]: the seam to the hardware: the [`Board`] trait, the entry
+//!   points a board calls, the receiver codes (start here to port it).
+//! - [`config`]: the robot's constants and the acceleration tables.
 //! - [`maze`]: cells, directions and the wall byte of thesis §3.
 //! - [`flood`]: the step map (flood fill) and the contour map of §4.
-//! - [`search`]: the search strategies and the search-run brain (§3.5–3.6).
-//! - [`path`]: fast-run plans, fewest cells and least time.
-//! - [`accel`]: the stepper acceleration table of §4.2.
-//! - [`motor`]: one stepper's drive, legs of steps under a speed profile.
-//! - [`run`]: the run state machine and the board's entry points.
+//! - [`brain`]: the search strategies (one file each), dead-end and loop
+//!   marks, the lost check and the fast-run plans (§3.5–3.6).
+//! - [`motion`]: the stepper acceleration table of §4.2, one motor's legs
+//!   of steps, the motion queue.
+//! - [`run`]: the run state machine (search, fast runs, the way home, the
+//!   touch), the moves' geometry and the sensing.
+//! - [`mock`]: a mock board for tests and examples.
 #![no_std]
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
-pub mod accel;
+pub mod board;
+pub mod brain;
+pub mod config;
 pub mod flood;
 pub mod maze;
-pub mod motor;
-pub mod path;
+pub mod mock;
+pub mod motion;
 pub mod run;
-pub mod search;
 
-pub use accel::AccelTable;
+pub use board::Board;
+pub use brain::{
+    Brain, ConfigError, Decision, LOST_CONFLICTS, MotionLimits, Move, Outcome, Phase, RECENT,
+    RouteKind, SearchConfig, Strategy, Walls,
+};
+pub use config::{Config, FirmwareError, Tables};
 pub use flood::{StepMap, UNREACHABLE, Unknown};
 pub use maze::{Cell, CellSet, Dir, MAX_SIDE, Maze, Rel, Side};
-pub use motor::Motor;
-pub use path::MotionLimits;
-pub use run::{Board, Config, Firmware, FirmwareError, RunState, Tables};
-pub use search::{
-    Brain, Decision, LOST_CONFLICTS, Move, Outcome, Phase, RECENT, RouteKind, SearchConfig,
-    Strategy, Walls,
-};
+pub use motion::accel::AccelTable;
+pub use motion::motor::Motor;
+pub use run::{Firmware, RunState};
 
 #[cfg(test)]
 mod tests {

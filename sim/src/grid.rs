@@ -3,12 +3,12 @@
 //! simulator does), then a fast run on the plan the brain makes.
 
 use firmware_core::{
-    Brain, Cell, CellSet, Decision, Dir, MotionLimits, Move, Outcome, Rel, RouteKind, SearchConfig,
-    Side, StepMap, Strategy, UNREACHABLE, Unknown, Walls,
+    Brain, Cell, CellSet, Decision, Dir, MotionLimits, Move, Outcome, Rel, RouteKind, Side,
+    StepMap, Strategy, UNREACHABLE, Unknown, Walls,
 };
 
+use crate::log::record::{Event, Frame, Recorder, RunInfo};
 use crate::mazefile::MazeFile;
-use crate::record::{Event, Frame, Recorder, RunInfo};
 
 /// Why a grid run could not be made.
 #[derive(Debug, thiserror::Error)]
@@ -27,7 +27,7 @@ pub enum GridError {
         /// The maze.
         maze: String,
         /// What the firmware said.
-        reason: firmware_core::search::ConfigError,
+        reason: firmware_core::ConfigError,
     },
     /// The brain drove into a wall it should have seen.
     #[error("{maze}: the mouse drove into the {dir:?} wall of ({}, {})", cell.x, cell.y)]
@@ -98,18 +98,7 @@ pub struct GridReport {
 }
 
 fn outcome_name<S: serde::Serializer>(o: &Outcome, s: S) -> Result<S::Ok, S::Error> {
-    s.serialize_str(outcome_str(*o))
-}
-
-/// The outcome as the reports print it.
-pub fn outcome_str(o: Outcome) -> &'static str {
-    match o {
-        Outcome::Solved => "solved",
-        Outcome::NoPath => "no path",
-        Outcome::Stuck => "stuck",
-        Outcome::Lost => "lost",
-        Outcome::SensorFault => "sensor fault",
-    }
+    s.serialize_str(o.name())
 }
 
 /// Effective distance of a straight of `cells` cells (mms rule).
@@ -128,18 +117,6 @@ pub fn sense(file: &MazeFile, cell: Cell, heading: Dir) -> Walls {
         left: wall(Rel::Left),
         front: wall(Rel::Front),
         right: wall(Rel::Right),
-    }
-}
-
-/// The firmware's search configuration for a maze file.
-pub fn search_config(file: &MazeFile, strategy: Strategy) -> SearchConfig {
-    SearchConfig {
-        width: file.maze.width(),
-        height: file.maze.height(),
-        start: file.start,
-        heading: file.start_heading(),
-        goals: file.goals,
-        strategy,
     }
 }
 
@@ -196,9 +173,9 @@ impl GridLog<'_, '_> {
         if self.recorders.is_empty() {
             return;
         }
-        let pose = crate::world::cell_pose(pos, heading);
-        let half = (crate::world::CELL_M - crate::world::WALL_M) / 2.0;
-        let mut ir = [crate::ir::Reading::default(); 5];
+        let pose = crate::physics::world::cell_pose(pos, heading);
+        let half = (crate::physics::world::CELL_M - crate::physics::world::WALL_M) / 2.0;
+        let mut ir = [crate::physics::ir::Reading::default(); 5];
         let rels = [
             Some(Rel::Left),
             None,
@@ -209,7 +186,7 @@ impl GridLog<'_, '_> {
         for (k, (r, rel)) in ir.iter_mut().zip(rels).enumerate() {
             let angle = pose.heading + std::f64::consts::FRAC_PI_4 * (2.0 - k as f64);
             let wall = rel.is_some_and(|rel| file.maze.side(pos, heading.turn(rel)) != Side::Open);
-            *r = crate::ir::Reading {
+            *r = crate::physics::ir::Reading {
                 from: (pose.x, pose.y),
                 angle,
                 hit: wall.then_some(half),
@@ -220,7 +197,7 @@ impl GridLog<'_, '_> {
         let frame = Frame {
             t_s: self.t_s,
             pose,
-            believed: crate::world::cell_pose(brain.position(), brain.heading()),
+            believed: crate::physics::world::cell_pose(brain.position(), brain.heading()),
             wheels: Default::default(),
             lateral_mu_g: 0.0,
             forward_mu_g: 0.0,
@@ -275,7 +252,7 @@ pub fn run_logged(
         });
     }
     let mut brain =
-        Brain::new(&search_config(file, strategy)).map_err(|reason| GridError::Config {
+        Brain::new(&file.search_config(strategy)).map_err(|reason| GridError::Config {
             maze: name.clone(),
             reason,
         })?;
@@ -355,7 +332,7 @@ pub fn run_logged(
         }
     }
     log.event(Event::End(
-        (outcome != Outcome::Solved).then(|| format!("the search ended: {}", outcome_str(outcome))),
+        (outcome != Outcome::Solved).then(|| format!("the search ended: {}", outcome.name())),
     ));
     let true_shortest = true_shortest(file);
     let is_shortest = matches!((&fewest, true_shortest), (Some(f), Some(t)) if f.cells == t);

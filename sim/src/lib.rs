@@ -1,45 +1,27 @@
 //! mousetwin: a digital twin of the thesis' stepper-motor micromouse.
 //!
-//! - [`mazefile`]: reading and writing maze files; [`robot`], [`scene`]:
-//!   the RON robot and scene files ([`ron_file`] reads them). These four
-//!   are the `mousetwin-files` crate, re-exported.
-//! - [`validate`]: the rules of a legal classic maze.
-//! - [`generate`]: the project's own legal mazes from a seed.
-//! - [`grid`]: the grid twin (the firmware brain on a discrete maze).
-//! - [`compare`]: algorithms over many mazes, with summaries.
-//! - [`world`]: the rapier2d maze and body; [`tyre`]: friction impulses;
-//!   [`stepper`]: rotors following step pulses; [`mouse`]: all three together;
-//!   [`ir`]: the IR sensors as parry ray casts; [`fault`]: faults injected
-//!   on the board's side.
-//! - [`twin`]: the physics twin (event clock, firmware, judge).
-//! - [`checks`]: physics validation against first principles.
-//! - [`record`]: what a run's logs receive; [`mcap_log`] writes them to
-//!   MCAP, [`rerun_log`] to the Rerun viewer; [`picture`] draws a run (SVG).
-//! - [`batch`]: physics runs over many mazes; [`sweep`]: over parameter
-//!   values; [`bench`]: the real-time benchmark.
+//! The data flows maze file → brain → motion → board ↔ twin → log:
+//!
+//! - [`mazefile`], [`robot`], [`scene`], [`fault`] (read by [`ron_file`]):
+//!   the files, from the `mousetwin-files` crate, re-exported.
+//! - [`maze`]: finding maze files, the rules of a legal maze, generated mazes.
+//! - [`grid`]: the grid twin: the firmware's brain on a discrete maze.
+//! - [`physics`]: the rapier2d world, tyres, stepper rotors and IR rays.
+//! - [`twin`]: the physics twin: the unchanged firmware on a simulated
+//!   board ([`twin::board`]), the event clock, the judge, the faults.
+//! - [`log`]: what runs record (MCAP, Rerun, SVG pictures).
+//! - [`study`]: many runs: compare, batch, sweep, benchmarks, and the
+//!   physics checked against first principles.
 #![warn(missing_docs)]
 
-pub mod batch;
-pub mod bench;
-pub mod checks;
-pub mod compare;
-pub mod fault;
-pub mod generate;
 pub mod grid;
-pub mod ir;
-pub mod mcap_log;
-pub mod mouse;
-pub mod picture;
-pub mod record;
-pub mod rerun_log;
-pub mod stepper;
-pub mod sweep;
+pub mod log;
+pub mod maze;
+pub mod physics;
+pub mod study;
 pub mod twin;
-pub mod tyre;
-pub mod validate;
-pub mod world;
 
-pub use mousetwin_files::{mazefile, robot, ron_file, scene};
+pub use mousetwin_files::{fault, mazefile, robot, ron_file, scene};
 
 use firmware_core::MotionLimits;
 

@@ -28,9 +28,9 @@ pub fn shared_mazes(set: &str) -> Option<PathBuf> {
 /// None where the folder is absent.
 pub fn read_shared(set: &str) -> Option<Vec<mousetwin::mazefile::MazeFile>> {
     let dir = shared_mazes(set)?;
-    let paths = mousetwin::compare::maze_paths(&[dir]).expect("listing the maze folder");
+    let paths = mousetwin::maze::maze_paths(&[dir]).expect("listing the maze folder");
     Some(
-        mousetwin::compare::read_all(&paths)
+        mousetwin::maze::read_all(&paths)
             .into_iter()
             .map(|r| r.expect("a shared maze reads"))
             .collect(),

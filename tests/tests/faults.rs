@@ -4,7 +4,7 @@
 
 use firmware_core::{Dir, Maze, Side, StepMap};
 use mousetwin::fault::{Dropped, Faults, Glints, Slippery, Stuck};
-use mousetwin::record::{Event, Frame, Recorder, RunInfo};
+use mousetwin::log::record::{Event, Frame, Recorder, RunInfo};
 use mousetwin::scene::{self, Loaded};
 use mousetwin::twin::{self, Options, TwinReport};
 

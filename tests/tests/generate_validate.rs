@@ -1,8 +1,8 @@
 //! The maze generator makes legal mazes; the validator reports each rule.
 
-use mousetwin::generate::generate;
+use mousetwin::maze::generate::generate;
+use mousetwin::maze::rules::validate;
 use mousetwin::mazefile::{self, Format};
-use mousetwin::validate::validate;
 
 #[test]
 fn generated_mazes_keep_every_rule_and_depend_only_on_the_seed() {

@@ -6,8 +6,8 @@ use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use foxglove::messages as fg;
-use mousetwin::mcap_log::{McapLog, wall_map_bytes};
-use mousetwin::record::Recorder;
+use mousetwin::log::mcap::{McapLog, wall_map_bytes};
+use mousetwin::log::record::Recorder;
 use mousetwin::scene;
 use mousetwin::twin::{self, Options};
 use prost::Message;

@@ -192,7 +192,7 @@ fn every_shared_maze_file_reads_or_fails_with_a_located_error() {
         let Some(dir) = mousetwin_tests::shared_mazes(set) else {
             continue;
         };
-        for p in mousetwin::compare::maze_paths(&[dir]).unwrap() {
+        for p in mousetwin::maze::maze_paths(&[dir]).unwrap() {
             match mazefile::read(&p) {
                 Ok(m) => assert!(m.maze.width() >= 1),
                 Err(e) => {

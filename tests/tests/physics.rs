@@ -2,9 +2,9 @@
 //! kinematic turn radius, the friction limit laterally and longitudinally,
 //! and lost steps, on the default robot.
 
-use mousetwin::checks;
 use mousetwin::robot::Robot;
 use mousetwin::scene;
+use mousetwin::study::physics_checks;
 
 fn robot() -> Robot {
     scene::builtin().robot
@@ -13,14 +13,14 @@ fn robot() -> Robot {
 #[test]
 fn steady_circles_follow_the_kinematic_radius_below_half_the_grip() {
     let r = robot();
-    let wheels: Vec<_> = checks::TABLE_4_4
+    let wheels: Vec<_> = physics_checks::TABLE_4_4
         .iter()
         .map(|&(w, _)| w)
-        .chain(checks::CIRCLES)
+        .chain(physics_checks::CIRCLES)
         .collect();
     let mut gentle = 0;
     for w in wheels {
-        let c = checks::circle(&r, w);
+        let c = physics_checks::circle(&r, w);
         // R = (b/2)(vR + vL)/(vR − vL), checked by hand for one pair.
         if w == (0.05, 0.10) {
             assert!((c.kinematic_m - 0.036 * 3.0).abs() < 1e-12);
@@ -42,7 +42,7 @@ fn steady_circles_follow_the_kinematic_radius_below_half_the_grip() {
 
 #[test]
 fn sliding_on_a_circle_begins_near_mu_g() {
-    let s = checks::lateral_slip(&robot());
+    let s = physics_checks::lateral_slip(&robot());
     assert!(
         (s.onset_mu_g - 1.0).abs() <= 0.1,
         "onset at {:.3} μ·g",
@@ -55,10 +55,10 @@ fn sliding_on_a_circle_begins_near_mu_g() {
 #[test]
 fn a_launch_below_the_grip_holds_and_one_above_spins_the_wheels() {
     let r = robot();
-    let gentle = checks::launch(&r, 0.5);
+    let gentle = physics_checks::launch(&r, 0.5);
     assert!(!gentle.slipped, "{gentle:?}");
     assert!((gentle.body_mu_g - 0.5).abs() < 0.05, "{gentle:?}");
-    let hard = checks::launch(&r, 1.3);
+    let hard = physics_checks::launch(&r, 1.3);
     assert!(hard.slipped, "{hard:?}");
     // The body gets what the tyres can give, not what was commanded.
     assert!(hard.body_mu_g < r.wheel_load_share, "{hard:?}");
@@ -67,10 +67,10 @@ fn a_launch_below_the_grip_holds_and_one_above_spins_the_wheels() {
 #[test]
 fn steps_are_lost_beyond_the_motor_and_never_on_the_firmware_tables() {
     let r = robot();
-    let over = checks::overdrive(&r, 20_000.0, 3000.0);
+    let over = physics_checks::overdrive(&r, 20_000.0, 3000.0);
     assert!(over.lost_steps > 0, "{over:?}");
     assert_eq!(over.lost_steps % 4, 0, "whole electrical cycles");
-    for ramp in checks::firmware_ramps(&r) {
+    for ramp in physics_checks::firmware_ramps(&r) {
         assert_eq!(ramp.lost_steps, 0, "{}", ramp.name);
     }
 }
@@ -78,7 +78,7 @@ fn steps_are_lost_beyond_the_motor_and_never_on_the_firmware_tables() {
 #[test]
 fn the_turn_calibration_in_the_robot_file_is_what_the_twin_measures() {
     let r = robot();
-    let arc = checks::arc_offset(&r);
+    let arc = physics_checks::arc_offset(&r);
     assert!(
         (arc.outside_mm - r.firmware.turn_inset_mm).abs() < 0.5,
         "{arc:?}"
@@ -92,6 +92,6 @@ fn the_turn_calibration_in_the_robot_file_is_what_the_twin_measures() {
 #[test]
 fn the_whole_validation_passes_on_the_default_robot() {
     let r = robot();
-    let v = checks::validate(&r);
+    let v = physics_checks::validate(&r);
     assert_eq!(v.failures(), Vec::<String>::new());
 }

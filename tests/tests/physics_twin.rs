@@ -112,7 +112,7 @@ fn a_maze_with_unknown_walls_is_refused() {
 #[test]
 fn a_maze_smaller_than_sixteen_by_sixteen_is_searched_and_run_cleanly() {
     let mut loaded = scene::builtin();
-    loaded.maze = mousetwin::generate::generate(8, 8, 3, 0).unwrap();
+    loaded.maze = mousetwin::maze::generate::generate(8, 8, 3, 0).unwrap();
     let r = twin::run(&loaded).unwrap();
     assert_eq!(r.failure, None);
     assert_eq!((r.contacts, r.lost_steps), (0, 0));

@@ -1,7 +1,8 @@
 //! The grid twin over the real competition mazes of `../shared/mazes`.
 
 use firmware_core::{Outcome, Strategy};
-use mousetwin::compare;
+use mousetwin::maze;
+use mousetwin::study::compare;
 use mousetwin_tests::{read_shared, shared_mazes};
 
 #[test]
@@ -96,9 +97,9 @@ fn kerikun_mazes_are_read_and_solved_where_fully_known() {
     let Some(dir) = shared_mazes("kerikun") else {
         return;
     };
-    let paths = compare::maze_paths(&[dir]).unwrap();
+    let paths = maze::maze_paths(&[dir]).unwrap();
     let mut solved = 0;
-    for (path, r) in paths.iter().zip(compare::read_all(&paths)) {
+    for (path, r) in paths.iter().zip(maze::read_all(&paths)) {
         let name = path.file_name().unwrap().to_string_lossy().into_owned();
         match r {
             // 64 × 64 is larger than the firmware's 32 × 32 storage.

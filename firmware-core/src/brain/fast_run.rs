@@ -1,12 +1,13 @@
-//! Fast-run planning over the known maze: the fewest-cell path, and the
-//! time-cost path in which straights accelerate and turns cost time.
+//! Fast-run plans over the known maze: the fewest-cell path, and the
+//! time-cost path in which straights accelerate and turns cost time; the
+//! way home between fast runs.
 //!
 //! Both plans live in step maps the brain already owns, so the fast run
 //! follows them move by move without storing a path.
 
+use super::{Brain, Move, RouteKind};
 use crate::flood::{StepMap, UNREACHABLE, Unknown};
 use crate::maze::{Cell, CellSet, Dir, Maze, Rel, Side};
-use crate::search::Move;
 
 /// The motion limits a time-cost plan assumes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -63,14 +64,14 @@ fn passable(maze: &Maze, cell: Cell, dir: Dir) -> bool {
 
 /// The fewest-cell plan: a flood from the goal over known open sides.
 /// Returns the path's length in cells from `start`, if the goal is reachable.
-pub fn plan_fewest(map: &mut StepMap, maze: &Maze, goals: &CellSet, start: Cell) -> Option<u16> {
+fn plan_fewest(map: &mut StepMap, maze: &Maze, goals: &CellSet, start: Cell) -> Option<u16> {
     map.flood(maze, goals, Unknown::Wall, &CellSet::new());
     Some(map.get(start)).filter(|&s| s != UNREACHABLE)
 }
 
 /// The next move of a fewest-cell plan: downhill, straight on while
 /// straight on stays downhill.
-pub fn next_fewest(map: &StepMap, maze: &Maze, cell: Cell, heading: Dir) -> Option<Move> {
+fn next_fewest(map: &StepMap, maze: &Maze, cell: Cell, heading: Dir) -> Option<Move> {
     const ORDER: [Rel; 4] = [Rel::Front, Rel::Right, Rel::Left, Rel::Back];
     let turn = map.downhill(maze, cell, heading, Unknown::Wall, &ORDER)?;
     let dir = heading.turn(turn);
@@ -89,11 +90,11 @@ pub fn next_fewest(map: &StepMap, maze: &Maze, cell: Cell, heading: Dir) -> Opti
 /// The time-cost plan: for every cell and axis, the least time to the
 /// goal when the mouse leaves the cell along that axis. `horizontal` and
 /// `vertical` hold the two axes, in cost units (see [`TimePlan::plan`]).
-pub struct TimePlan<'a> {
+struct TimePlan<'a> {
     /// Cost to go when leaving east or west.
-    pub horizontal: &'a mut StepMap,
+    horizontal: &'a mut StepMap,
     /// Cost to go when leaving north or south.
-    pub vertical: &'a mut StepMap,
+    vertical: &'a mut StepMap,
 }
 
 /// The cost unit of a time plan, µs: a millisecond, or coarser where the
@@ -110,7 +111,7 @@ impl TimePlan<'_> {
     /// length as edges, on known open sides only). Returns the plan's time
     /// from `start` in cost units (1 ms, coarser only where a maze's slowest
     /// path would overflow 16 bits), if the goal is reachable.
-    pub fn plan(
+    fn plan(
         &mut self,
         maze: &Maze,
         goals: &CellSet,
@@ -198,7 +199,7 @@ impl TimePlan<'_> {
 
     /// The next move of the plan from `cell` with `heading`: the straight
     /// (after a turn, if any) that leads along the cheapest way to the goal.
-    pub fn next(
+    fn next(
         &self,
         maze: &Maze,
         goals: &CellSet,
@@ -247,6 +248,64 @@ impl TimePlan<'_> {
             }
         }
         best.map(|b| b.1)
+    }
+}
+
+impl Brain {
+    /// Plans a fast run over the known maze from the current cell (the
+    /// maps of the search are reused). Returns the plan's length: cells for
+    /// [`RouteKind::FewestCells`], time-cost units (1 ms on classic mazes) for [`RouteKind::LeastTime`];
+    /// None when no known path leads to the goal.
+    pub fn plan_fast_run(&mut self, kind: RouteKind, limits: &MotionLimits) -> Option<u16> {
+        match kind {
+            RouteKind::FewestCells => plan_fewest(&mut self.map, &self.maze, &self.goals, self.pos),
+            RouteKind::LeastTime => TimePlan {
+                horizontal: &mut self.map,
+                vertical: &mut self.aux,
+            }
+            .plan(&self.maze, &self.goals, limits, self.pos),
+        }
+    }
+
+    /// The next move of the planned fast run from the believed position,
+    /// which it then updates; None at the goal. `kind` and `limits` must be
+    /// those of the last [`Brain::plan_fast_run`].
+    pub fn next_fast_move(&mut self, kind: RouteKind, limits: &MotionLimits) -> Option<Move> {
+        let mv = match kind {
+            RouteKind::FewestCells => next_fewest(&self.map, &self.maze, self.pos, self.heading)?,
+            RouteKind::LeastTime => {
+                let plan = TimePlan {
+                    horizontal: &mut self.map,
+                    vertical: &mut self.aux,
+                };
+                plan.next(&self.maze, &self.goals, limits, self.pos, self.heading)?
+            }
+        };
+        self.advance(mv)
+    }
+
+    /// Plans the way back to the start over known-open sides, fewest cells
+    /// (between fast runs). Returns its length; None when no known path
+    /// leads there.
+    pub fn plan_home(&mut self) -> Option<u16> {
+        let start = self.start_set();
+        plan_fewest(&mut self.map, &self.maze, &start, self.pos)
+    }
+
+    /// The next move of the way home planned by [`Brain::plan_home`], which
+    /// it then follows; None at the start.
+    pub fn next_home_move(&mut self) -> Option<Move> {
+        let mv = next_fewest(&self.map, &self.maze, self.pos, self.heading)?;
+        self.advance(mv)
+    }
+
+    /// Moves the believed pose along `mv`.
+    fn advance(&mut self, mv: Move) -> Option<Move> {
+        self.heading = self.heading.turn(mv.turn);
+        for _ in 0..mv.cells {
+            self.pos = self.maze.neighbour(self.pos, self.heading)?;
+        }
+        Some(mv)
     }
 }
 
@@ -325,14 +384,24 @@ mod tests {
     }
 
     #[test]
-    fn a_turn_costs_more_than_the_straight_half_cells_it_replaces() {
-        assert!(LIMITS.turn_us() > 0);
-        // Quarter arc of 90 mm at 0.3 m/s is 471 ms; less the 300 ms of the
-        // two half cells: about 171 ms.
-        assert!(
-            (LIMITS.turn_us() as i64 - 171_000).abs() < 2_000,
-            "{}",
-            LIMITS.turn_us()
-        );
+    fn a_turn_costs_its_arc_less_the_straight_half_cells_it_replaces() {
+        // Quarter arc of 90 mm at v less the two half cells (180 mm at
+        // 2v, as the straights count them): 471 − 300 = 171 ms at 0.3 m/s,
+        // 236 − 150 = 86 ms at 0.6 m/s. The firmware takes the arc in
+        // whole millimetres (141 of 141.4): up to 1.3 ms less.
+        for (v, want_us) in [(300, 171_239), (600, 85_619)] {
+            let limits = MotionLimits {
+                turn_speed_mm_s: v,
+                ..LIMITS
+            };
+            let arc_us = core::f64::consts::FRAC_PI_2 * 90.0 / v as f64 * 1e6;
+            let exact = arc_us - 180.0 / (2.0 * v as f64) * 1e6;
+            assert!((exact - want_us as f64).abs() < 1.0, "{exact}");
+            assert!(
+                (limits.turn_us() as f64 - exact).abs() < 1_500.0,
+                "{v} mm/s: {} µs",
+                limits.turn_us()
+            );
+        }
     }
 }

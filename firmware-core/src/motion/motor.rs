@@ -1,7 +1,7 @@
 //! One stepper motor's drive: legs of steps whose timer counts come from the
 //! acceleration table, advanced by the motor's timer interrupt.
 
-use crate::accel::AccelTable;
+use super::accel::AccelTable;
 
 /// The two drive motors.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

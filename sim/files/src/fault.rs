@@ -1,6 +1,6 @@
 //! The faults a scene can inject on the board's side (the twin's
-//! `fault` module applies them): what they are, and their checks against
-//! the robot the scene runs.
+//! `twin::injector` applies them): what they are, and their checks
+//! against the robot the scene runs.
 
 use std::path::Path;
 

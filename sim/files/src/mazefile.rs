@@ -7,7 +7,7 @@
 use std::fmt;
 use std::path::Path;
 
-use firmware_core::{Cell, CellSet, Dir, MAX_SIDE, Maze, Side};
+use firmware_core::{Cell, CellSet, Dir, MAX_SIDE, Maze, SearchConfig, Side, Strategy};
 
 /// A maze read from a file: the walls, the start and the goal.
 #[derive(Clone, Debug)]
@@ -34,6 +34,19 @@ impl MazeFile {
         match open.as_slice() {
             [only] => *only,
             _ => Dir::North,
+        }
+    }
+
+    /// The firmware's search configuration for this maze: its size, start,
+    /// start heading and goals, and `strategy`.
+    pub fn search_config(&self, strategy: Strategy) -> SearchConfig {
+        SearchConfig {
+            width: self.maze.width(),
+            height: self.maze.height(),
+            start: self.start,
+            heading: self.start_heading(),
+            goals: self.goals,
+            strategy,
         }
     }
 }

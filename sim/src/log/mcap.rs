@@ -32,8 +32,8 @@ use firmware_core::{Cell, Maze, StepMap};
 use foxglove::Encode;
 use foxglove::messages as fg;
 
-use crate::record::{Event, Frame, Level, Recorder, RunInfo, known_wall_segments, level_rgb};
-use crate::world::{CELL_M, Pose, WALL_M};
+use crate::log::record::{Event, Frame, Level, Recorder, RunInfo, known_wall_segments, level_rgb};
+use crate::physics::world::{CELL_M, Pose, WALL_M};
 
 /// Step rates, rim speeds, slip and accelerations at one frame: the
 /// numbers a plot wants, flat.

@@ -7,10 +7,10 @@ use std::path::Path;
 use anyhow::{Context, anyhow};
 use plotters::prelude::*;
 
+use crate::log::record::known_wall_segments;
 use crate::mazefile::MazeFile;
-use crate::record::known_wall_segments;
+use crate::physics::world::{CELL_M, wall_boxes};
 use crate::twin::TwinReport;
-use crate::world::{CELL_M, wall_boxes};
 
 /// Pixels per metre.
 const SCALE: f64 = 250.0;

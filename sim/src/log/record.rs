@@ -1,13 +1,13 @@
-//! What the twin records of a run, for the logs of [`crate::mcap_log`] and
-//! [`crate::rerun_log`]: a frame every 10 ms of simulated time, the
+//! What the twin records of a run, for the logs of [`crate::log::mcap`] and
+//! [`crate::log::rerun`]: a frame every 10 ms of simulated time, the
 //! firmware's wall and step maps when they change, and the run's events.
 
 use firmware_core::{Maze, StepMap};
 
-use crate::ir::Reading;
 use crate::mazefile::MazeFile;
+use crate::physics::ir::Reading;
+use crate::physics::world::Pose;
 use crate::robot::Robot;
-use crate::world::Pose;
 
 /// What is fixed for the whole run.
 #[derive(Clone, Debug)]
@@ -46,7 +46,7 @@ impl RunInfo {
             robot: robot_name,
             maze: file.name.clone(),
             seed,
-            walls: crate::world::wall_boxes(file),
+            walls: crate::physics::world::wall_boxes(file),
             size: (file.maze.width(), file.maze.height()),
             outline: robot
                 .outline_mm

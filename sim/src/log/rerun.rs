@@ -18,8 +18,8 @@ use firmware_core::{Cell, Maze, StepMap, UNREACHABLE};
 use rerun::blueprint::{Blueprint, Horizontal, Spatial2DView, TimeSeriesView, Vertical};
 use rerun::{RecordingStream, RecordingStreamBuilder};
 
-use crate::record::{Event, Frame, Level, Recorder, RunInfo, known_wall_segments, level_rgb};
-use crate::world::{CELL_M, WALL_M};
+use crate::log::record::{Event, Frame, Level, Recorder, RunInfo, known_wall_segments, level_rgb};
+use crate::physics::world::{CELL_M, WALL_M};
 
 /// Where a Rerun recording goes.
 #[derive(Clone, Debug, PartialEq)]

@@ -5,8 +5,8 @@
 use rand::Rng;
 use rand_distr::{Distribution, Normal};
 
+use crate::physics::world::{Pose, World};
 use crate::robot::Ir;
-use crate::world::{Pose, World};
 
 /// One sensor's geometry and receiver settings, SI units.
 #[derive(Clone, Debug)]

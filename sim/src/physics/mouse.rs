@@ -3,19 +3,19 @@
 //!
 //! In each physics step the rotors are first integrated (in sub-steps, so
 //! that each step pulse lands at its exact time), then the tyre and skid
-//! impulses of [`crate::tyre`] are applied to the body and the wheels, then
+//! impulses of [`crate::physics::tyre`] are applied to the body and the wheels, then
 //! rapier moves the body (and resolves any wall contact). The body moves
 //! only through rapier.
 
 use firmware_core::Motor;
 use nalgebra::Vector2;
 
+use crate::log::record::Wheel;
 use crate::mazefile::MazeFile;
-use crate::record::Wheel;
+use crate::physics::stepper::{MotorModel, Rotor};
+use crate::physics::tyre::{self, Brush, Contact, Motion};
+use crate::physics::world::{Pose, World};
 use crate::robot::Robot;
-use crate::stepper::{MotorModel, Rotor};
-use crate::tyre::{self, Brush, Contact, Motion};
-use crate::world::{Pose, World};
 
 /// Rotor sub-step, s: a tenth of the rotor's fastest natural period.
 const ROTOR_DT: f64 = 1e-4;

@@ -7,12 +7,13 @@
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use serde::Serialize;
 
 use crate::mazefile;
 use crate::scene::Loaded;
-use crate::twin::{self, RunReport};
+use crate::twin::{self, Options, RunReport};
 
 /// One shard of a batch: the mazes whose index in the sorted list is
 /// `index` modulo `count`.
@@ -136,27 +137,34 @@ pub fn failed(path: String, why: String) -> Line {
     }
 }
 
-/// Runs the scene on the maze at `path`.
-pub fn run_one(base: &Loaded, path: &Path) -> Line {
+/// Runs the scene on the maze at `path`; None when `stop` (Ctrl-C) ended
+/// the run early.
+pub fn run_maze(base: &Loaded, path: &Path, stop: Option<&AtomicBool>) -> Option<Line> {
     match mazefile::read(path) {
         Ok(file) => {
             let mut loaded = base.clone();
             loaded.maze = file;
-            run_loaded(&loaded, &path.display().to_string())
+            run_loaded(&loaded, &path.display().to_string(), stop)
         }
-        Err(e) => failed(path.display().to_string(), e.to_string()),
+        Err(e) => Some(failed(path.display().to_string(), e.to_string())),
     }
 }
 
-/// Runs a loaded scene (its maze read from `path`).
-pub fn run_loaded(loaded: &Loaded, path: &str) -> Line {
+/// Runs a loaded scene (its maze read from `path`); None when `stop`
+/// ended the run early.
+pub fn run_loaded(loaded: &Loaded, path: &str, stop: Option<&AtomicBool>) -> Option<Line> {
     let file = &loaded.maze;
     let mut line = Line {
         maze: file.name.clone(),
         solvable: Some(crate::grid::true_shortest(file).is_some()),
         ..failed(path.to_string(), String::new())
     };
-    match twin::run(loaded) {
+    let options = Options {
+        stop,
+        ..Options::default()
+    };
+    match twin::run_with(loaded, options) {
+        Ok(_) if stop.is_some_and(|s| s.load(Ordering::Relaxed)) => return None,
         Ok(r) => {
             line.clean = r.ok() && r.contacts == 0 && r.lost_steps == 0 && r.touches == 0;
             line.failure = match (&r.failure, r.contacts, r.lost_steps, r.touches) {
@@ -177,7 +185,7 @@ pub fn run_loaded(loaded: &Loaded, path: &str) -> Line {
         }
         Err(e) => line.failure = Some(e.to_string()),
     }
-    line
+    Some(line)
 }
 
 /// The kind of a failure, for counting: the judge's word for it.

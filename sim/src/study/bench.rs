@@ -6,13 +6,13 @@ use std::path::Path;
 
 use serde::Serialize;
 
-use crate::ir::IrSensors;
-use crate::mcap_log::McapLog;
-use crate::record::Recorder;
-use crate::rerun_log::{RerunLog, Sink};
+use crate::log::mcap::McapLog;
+use crate::log::record::Recorder;
+use crate::log::rerun::{RerunLog, Sink};
+use crate::physics::ir::IrSensors;
+use crate::physics::world::{Pose, World, cell_pose};
 use crate::scene::Loaded;
 use crate::twin::{self, Options, TwinReport};
-use crate::world::{Pose, World, cell_pose};
 
 /// The CPU time this process has used, s: all its threads, and none of
 /// the time a virtual machine's host takes the core away (steal), which on

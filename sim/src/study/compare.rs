@@ -1,46 +1,12 @@
 //! Every algorithm over many mazes: per-maze rows and summaries (the
 //! thesis' tables 3.5–3.7 and more).
 
-use std::path::{Path, PathBuf};
-
 use firmware_core::{Outcome, Strategy};
 use rayon::prelude::*;
 
 use crate::GRID_LIMITS;
 use crate::grid::{self, GridReport};
-use crate::mazefile::{self, MazeFile, ReadError};
-
-/// Maze files under the given paths (folders are read recursively, files
-/// with a known maze extension only), in a stable order.
-pub fn maze_paths(paths: &[PathBuf]) -> std::io::Result<Vec<PathBuf>> {
-    let mut out = Vec::new();
-    for p in paths {
-        if p.is_dir() {
-            let mut entries: Vec<PathBuf> = std::fs::read_dir(p)?
-                .map(|e| e.map(|e| e.path()))
-                .collect::<Result<_, _>>()?;
-            entries.sort();
-            for e in entries {
-                if e.is_dir() {
-                    out.extend(maze_paths(&[e])?);
-                } else if mazefile::Format::from_path(&e).is_some() {
-                    out.push(e);
-                }
-            }
-        } else {
-            out.push(p.clone());
-        }
-    }
-    Ok(out)
-}
-
-/// Reads the mazes; a file that fails is returned as its error.
-pub fn read_all(paths: &[PathBuf]) -> Vec<Result<MazeFile, ReadError>> {
-    paths
-        .par_iter()
-        .map(|p| mazefile::read(Path::new(p)))
-        .collect()
-}
+use crate::mazefile::MazeFile;
 
 /// Runs every strategy on every maze, in parallel; `tick` is called once per
 /// finished run.

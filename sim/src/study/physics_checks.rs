@@ -15,9 +15,9 @@
 use firmware_core::{AccelTable, Motor};
 use serde::Serialize;
 
-use crate::mouse::{Mouse, StepSample};
+use crate::physics::mouse::{Mouse, StepSample};
+use crate::physics::world::Pose;
 use crate::robot::{G, Robot};
-use crate::world::Pose;
 
 /// Physics rate of the checks, steps/s (the scenes' default).
 const PHYSICS_HZ: f64 = 1000.0;

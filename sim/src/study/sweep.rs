@@ -3,13 +3,14 @@
 //! more mazes, with a plot of a result against one parameter.
 
 use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
 
 use plotters::prelude::*;
 use serde::Serialize;
 
-use crate::batch::{self, Line};
 use crate::robot::Robot;
 use crate::scene::{Loaded, Scene};
+use crate::study::batch::{self, Line};
 
 /// One `--set NAME=V1,V2,…`: a parameter and its values.
 #[derive(Clone, Debug, PartialEq)]
@@ -143,20 +144,26 @@ pub struct SweepLine {
     pub line: Line,
 }
 
-/// Runs one combination on the maze at `maze` (or the scene's own maze).
-pub fn run_one(base: &Loaded, combo: &[(String, String)], maze: Option<&Path>) -> SweepLine {
+/// Runs one combination on the maze at `maze` (or the scene's own maze);
+/// None when `stop` (Ctrl-C) ended the run early.
+pub fn run_combination(
+    base: &Loaded,
+    combo: &[(String, String)],
+    maze: Option<&Path>,
+    stop: Option<&AtomicBool>,
+) -> Option<SweepLine> {
     let params = combo.iter().cloned().collect();
     let line = match apply(base, combo) {
         Ok(loaded) => match maze {
-            Some(path) => batch::run_one(&loaded, path),
-            None => batch::run_loaded(&loaded, &loaded.path.display().to_string()),
+            Some(path) => batch::run_maze(&loaded, path, stop)?,
+            None => batch::run_loaded(&loaded, &loaded.path.display().to_string(), stop)?,
         },
         Err(e) => batch::failed(
             maze.map_or("(scene maze)".into(), |p| p.display().to_string()),
             e,
         ),
     };
-    SweepLine { params, line }
+    Some(SweepLine { params, line })
 }
 
 /// One combination's summary.

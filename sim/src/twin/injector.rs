@@ -1,4 +1,4 @@
-//! Faults a scene injects on the board's side: what the IR receivers
+//! The faults a scene injects, at work on the board's side: what the IR receivers
 //! report, which step pulses the motor drivers deliver, and how well the
 //! floor grips. The firmware sees only their effects, as it would on a
 //! real board.
@@ -7,8 +7,7 @@
 //! seed), so that a scene without faults runs exactly as before, and the
 //! same scene and seed give the same faults.
 
-pub use mousetwin_files::fault::{Dropped, Faults, Glints, Slippery, Stuck};
-use mousetwin_files::fault::{motors, sensor_index};
+use mousetwin_files::fault::{Faults, motors, sensor_index};
 
 use firmware_core::Motor;
 use rand::{Rng, SeedableRng};
@@ -16,7 +15,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Exp};
 use serde::Serialize;
 
-use crate::ir::Reading;
+use crate::physics::ir::Reading;
 use crate::robot::Robot;
 
 /// The nearest code a receiver can report: every threshold met.

@@ -1,0 +1,96 @@
+//! The robot-specific constants the firmware is built with, the
+//! acceleration tables made from them, and why a build cannot run.
+
+use crate::brain::ConfigError;
+use crate::motion::accel::AccelTable;
+
+/// The robot-specific constants the firmware is built with.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Config {
+    /// Timer clock, Hz (50 MHz on the LM3S615).
+    pub timer_hz: u32,
+    /// Wheel travel per step, nm.
+    pub step_nm: u32,
+    /// Track: distance between the wheels' contact lines, µm.
+    pub track_um: u32,
+    /// Cell pitch, mm.
+    pub cell_mm: u32,
+    /// Search-run acceleration, steps/s² (the thesis' β = 1000).
+    pub search_accel: u32,
+    /// Search speed on straights and (outer wheel) in turns, steps/s.
+    pub search_speed: u32,
+    /// Fast-run acceleration, steps/s².
+    pub fast_accel: u32,
+    /// Fast-run top speed, steps/s.
+    pub fast_top_speed: u32,
+    /// Fast-run speed of the outer wheel in turns, steps/s.
+    pub fast_turn_speed: u32,
+    /// Straight before and after a continuous turn's arc, µm: the arc's
+    /// radius is half a cell less this.
+    pub turn_straight_um: u32,
+    /// Turn calibration: the arc's radius is made this much smaller, µm,
+    /// so that it does not end outside its line (the tyres' lateral give
+    /// and the yaw lag carry the mouse out; thesis §4.3: "the real K
+    /// differs from R1/R2").
+    pub turn_inset_um: u32,
+    /// Turn calibration: how far the mouse ends behind the arc's end, µm;
+    /// the straight after the arc is that much longer.
+    pub turn_lag_um: u32,
+    /// Continuous 90° turns in the search (else stop and pivot, §4.3).
+    pub search_continuous_turns: bool,
+    /// Continuous 90° turns in fast runs.
+    pub fast_continuous_turns: bool,
+    /// Peak wheel speed of a pivot, steps/s (search table).
+    pub pivot_speed: u32,
+    /// Travel left to the stop point when the front sensor first reports
+    /// [`FRONT_NEAR`], µm.
+    pub align_um: u32,
+    /// Axle to the next cell edge when the front sensor first reports
+    /// [`FRONT_EDGE`], µm.
+    pub edge_at_front_um: u32,
+    /// Axle to the next cell edge when a side sensor (U1, U5) stops seeing
+    /// a wall (the far face of a post), µm.
+    pub edge_at_wall_end_um: u32,
+    /// Axle to the next cell edge when a side sensor starts seeing a wall
+    /// (the near face of a post), µm.
+    pub edge_at_wall_start_um: u32,
+    /// Fewest left-motor steps between two posture corrections.
+    pub posture_gap: u16,
+    /// Time kept in hand to start a fast run (the run, the way home and a
+    /// margin), ms: no fast run starts later than `time_limit_ms` less it.
+    pub reserve_ms: u32,
+    /// Most start-to-goal trips of the search (at least 1).
+    pub search_trips: u8,
+    /// Fast runs after the search run.
+    pub fast_runs: u8,
+    /// Competition time limit, ms.
+    pub time_limit_ms: u32,
+}
+
+/// The two acceleration tables; constant data (flash on the board).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Tables {
+    /// Search table (search acceleration).
+    pub search: AccelTable,
+    /// Fast-run table (fast-run acceleration).
+    pub fast: AccelTable,
+}
+
+impl Tables {
+    /// The tables a configuration uses.
+    pub const fn new(cfg: &Config) -> Tables {
+        Tables {
+            search: AccelTable::new(cfg.timer_hz, cfg.search_accel),
+            fast: AccelTable::new(cfg.timer_hz, cfg.fast_accel),
+        }
+    }
+}
+
+/// Why the firmware cannot run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FirmwareError {
+    /// The maze brain refused the configuration.
+    Search(ConfigError),
+    /// A step length, track or speed of zero, or a track wider than a cell.
+    Geometry,
+}

@@ -1,0 +1,87 @@
+//! The queue of motion segments both motors take their legs from: each
+//! motor takes the next segment when its leg ends, so that the wheels stay
+//! paired segment by segment, and a segment leaves the queue once both
+//! have taken it.
+
+use super::motor::Leg;
+
+/// Segments the queue holds: a move queues at most three (a straight, an
+/// arc and a straight out; or a stop, a pivot and a straight), and the
+/// next move is queued while the last one is still driven.
+pub(crate) const QUEUE: usize = 6;
+
+/// Both wheels' legs of one piece of motion.
+#[derive(Clone, Copy)]
+pub(crate) struct Segment {
+    /// The left and right wheels' legs.
+    pub legs: [Leg; 2],
+    /// Read the walls and decide near its end.
+    pub decide: bool,
+    /// Straight, both wheels forward: posture correction applies.
+    pub straight: bool,
+    /// Stop on the front wall.
+    pub align: bool,
+}
+
+/// The queue had no room: the segment was not queued.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Full;
+
+/// A ring of [`QUEUE`] segments with one read position per motor.
+#[derive(Clone, Copy)]
+pub(crate) struct MotionQueue {
+    slots: [Option<Segment>; QUEUE],
+    start: usize,
+    len: usize,
+    /// Segments each motor has taken from the front.
+    taken: [usize; 2],
+}
+
+impl MotionQueue {
+    /// An empty queue.
+    pub const fn new() -> MotionQueue {
+        MotionQueue {
+            slots: [None; QUEUE],
+            start: 0,
+            len: 0,
+            taken: [0; 2],
+        }
+    }
+
+    /// Queues `seg` behind the others, or says that there is no room.
+    pub fn push(&mut self, seg: Segment) -> Result<(), Full> {
+        if self.len == QUEUE {
+            return Err(Full);
+        }
+        self.slots[(self.start + self.len) % QUEUE] = Some(seg);
+        self.len += 1;
+        Ok(())
+    }
+
+    /// The next segment for motor `m` (0 left, 1 right), if queued.
+    pub fn take(&mut self, m: usize) -> Option<Segment> {
+        if self.taken[m] >= self.len {
+            return None;
+        }
+        let seg = self.slots[(self.start + self.taken[m]) % QUEUE];
+        self.taken[m] += 1;
+        while self.taken[0] > 0 && self.taken[1] > 0 {
+            self.start = (self.start + 1) % QUEUE;
+            self.len -= 1;
+            self.taken[0] -= 1;
+            self.taken[1] -= 1;
+        }
+        seg
+    }
+
+    /// Forgets every segment queued.
+    pub fn clear(&mut self) {
+        self.len = 0;
+        self.taken = [0; 2];
+    }
+
+    /// Whether nothing is queued.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+}

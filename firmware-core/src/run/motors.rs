@@ -1,0 +1,121 @@
+//! The two motors: each timer interrupt steps its motor and, when its leg
+//! ends, starts the motor on its next leg from the queue.
+
+use super::RunState;
+use super::moves::Place;
+use super::{Firmware, LOOKAHEAD};
+use crate::board::Board;
+use crate::brain::Outcome;
+use crate::motion::accel::AccelTable;
+use crate::motion::motor::Motor;
+use crate::motion::queue::Segment;
+
+impl<'t> Firmware<'t> {
+    /// A motor's timer compare match: issue its step, program the next.
+    pub fn on_timer<B: Board>(&mut self, motor: Motor, hw: &mut B) {
+        let m = motor as usize;
+        let (tick, next) = self.drives[m].tick(self.table());
+        if let Some(forward) = tick.pulse {
+            hw.pulse(motor, forward);
+            if motor == Motor::Left {
+                self.odometer = self.odometer.wrapping_add(1);
+            }
+        }
+        if motor == Motor::Left {
+            self.since_skip = self.since_skip.saturating_add(1);
+        }
+        let remaining = self.drives[m].remaining();
+        if let Some(seg) = &mut self.current[m] {
+            // The wheel with the longer leg times the decision.
+            let reference = if seg.legs[0].steps >= seg.legs[1].steps {
+                0
+            } else {
+                1
+            };
+            if seg.decide && m == reference && remaining <= LOOKAHEAD {
+                seg.decide = false;
+                self.decide_now = true;
+            }
+        }
+        if tick.leg_done {
+            self.current[m] = None;
+            self.begin_next(motor, hw);
+        } else {
+            hw.arm(motor, next);
+        }
+    }
+
+    /// Stops both motors and forgets the motion queued.
+    pub(super) fn halt<B: Board>(&mut self, hw: &mut B) {
+        for motor in [Motor::Left, Motor::Right] {
+            self.drives[motor as usize].halt();
+            hw.arm(motor, None);
+        }
+        self.current = [None; 2];
+        self.queue.clear();
+        self.decide_now = false;
+        self.next_move = None;
+        self.pending = None;
+        self.place = Place::Centre;
+        self.residual_nm = 0;
+        self.fast_table = false;
+    }
+
+    pub(super) fn table(&self) -> &'t AccelTable {
+        if self.fast_table {
+            &self.tables.fast
+        } else {
+            &self.tables.search
+        }
+    }
+
+    /// Queues `seg`. A move that does not fit is a fault of the firmware,
+    /// never motion dropped unseen: the run ends with
+    /// [`Outcome::QueueFull`], and the motion already queued runs out.
+    pub(super) fn push(&mut self, seg: Segment) {
+        if self.queue.push(seg).is_err() {
+            self.outcome = Some(Outcome::QueueFull);
+            self.state = RunState::Done;
+        }
+    }
+
+    /// Starts the next queued leg of `motor`, or stops it.
+    pub(super) fn begin_next<B: Board>(&mut self, motor: Motor, hw: &mut B) {
+        let m = motor as usize;
+        // A change still being confirmed belongs to the segment it was seen in.
+        self.pending = None;
+        match self.queue.take(m) {
+            Some(seg) => {
+                if seg.align {
+                    self.aligned = false;
+                }
+                self.current[m] = Some(seg);
+                if !seg.straight {
+                    // A posture correction belongs to the straight it was for.
+                    self.drives[m].cancel_correction();
+                }
+                let (_, turn) = self.cruise();
+                let counts = self.drives[m].begin(seg.legs[m], self.table(), turn);
+                hw.arm(motor, Some(counts));
+            }
+            None => {
+                self.drives[m].halt();
+                hw.arm(motor, None);
+            }
+        }
+    }
+
+    /// Starts idle motors on queued legs.
+    pub(super) fn kick<B: Board>(&mut self, hw: &mut B) {
+        for motor in [Motor::Left, Motor::Right] {
+            if self.current[motor as usize].is_none() && self.drives[motor as usize].leg().is_none()
+            {
+                self.begin_next(motor, hw);
+            }
+        }
+    }
+
+    pub(super) fn both(&self, f: impl Fn(&Segment) -> bool) -> bool {
+        self.current.iter().all(|s| s.as_ref().is_some_and(&f))
+    }
+}

@@ -1,0 +1,137 @@
+//! Unit tests of the run state machine on the mock board.
+
+extern crate std;
+use super::*;
+use crate::board::SIDE_NONE;
+use crate::brain::{Move, Strategy, Walls};
+use crate::maze::{Cell, CellSet, Dir, Side};
+use crate::mock::{MockBoard, THESIS, codes};
+use crate::motion::motor::Motor;
+use crate::motion::queue::QUEUE;
+
+/// A corridor: walls left and right, open ahead.
+const CORRIDOR: Walls = Walls {
+    left: true,
+    front: false,
+    right: true,
+};
+
+/// The thesis robot's firmware in a 4 × 4 maze with the goal at (0, 3).
+fn corridor_firmware(tables: &Tables) -> Firmware<'_> {
+    let mut goals = CellSet::new();
+    goals.insert(Cell::new(0, 3));
+    let search = SearchConfig {
+        width: 4,
+        height: 4,
+        start: Cell::new(0, 0),
+        heading: Dir::North,
+        goals,
+        strategy: Strategy::FloodFrl,
+    };
+    Firmware::new(THESIS, tables, &search).unwrap()
+}
+
+#[test]
+fn the_firmware_fits_the_ram_beside_its_stack() {
+    let size = core::mem::size_of::<Firmware<'static>>();
+    std::println!("firmware: {size} bytes");
+    assert!(size <= 6 * 1024 + 512, "firmware takes {size} bytes");
+}
+
+#[test]
+fn a_straight_start_drives_half_a_cell_to_the_first_decision() {
+    let tables = Tables::new(&THESIS);
+    let mut fw = corridor_firmware(&tables);
+    let mut hw = MockBoard::new(THESIS.timer_hz);
+    fw.on_sensors(codes(CORRIDOR));
+    fw.start(&mut hw);
+    assert_eq!(fw.state(), RunState::Search);
+    let mut ticks = 0;
+    // Run only the left motor's interrupts up to the first decision.
+    while !fw.decide_now && ticks < 10_000 {
+        fw.on_timer(Motor::Left, &mut hw);
+        ticks += 1;
+    }
+    // 90 mm is 114.6 steps; the decision comes LOOKAHEAD steps early.
+    assert_eq!(hw.steps[0], 115 - LOOKAHEAD as i64);
+}
+
+#[test]
+fn walls_are_the_majority_of_the_last_sixteen_samples() {
+    let tables = Tables::new(&THESIS);
+    for (dropouts, fault) in [(0, false), (8, false), (9, true)] {
+        let mut fw = corridor_firmware(&tables);
+        let mut hw = MockBoard::new(THESIS.timer_hz);
+        // The left receiver drops out in `dropouts` of 16 samples.
+        for k in 0..16 {
+            let mut sample = codes(CORRIDOR);
+            if k < dropouts {
+                sample[0] = SIDE_NONE;
+            }
+            fw.on_sensors(sample);
+        }
+        fw.start(&mut hw);
+        let want = if fault {
+            (RunState::Done, Some(Outcome::SensorFault))
+        } else {
+            (RunState::Search, None)
+        };
+        assert_eq!((fw.state(), fw.outcome()), want, "{dropouts} dropouts");
+        // A faulty start arms no motor.
+        assert_eq!(hw.due.iter().any(Option::is_some), !fault);
+    }
+}
+
+#[test]
+fn the_start_key_during_a_run_is_a_touch_and_the_search_goes_on_from_the_start() {
+    let tables = Tables::new(&THESIS);
+    let mut fw = corridor_firmware(&tables);
+    let mut hw = MockBoard::new(THESIS.timer_hz);
+    fw.on_sensors(codes(CORRIDOR));
+    fw.start(&mut hw);
+    let mut events = 0;
+    while fw.brain().position() == Cell::new(0, 0) && events < 100_000 {
+        hw.fire_next(&mut fw);
+        fw.poll(&mut hw);
+        events += 1;
+    }
+    assert_eq!(fw.brain().position(), Cell::new(0, 1));
+    // The handler puts it back: at the start, facing north, searching on
+    // (the walls of the last cells read are forgotten, see Brain::restart).
+    fw.start(&mut hw);
+    assert_eq!(fw.state(), RunState::Search);
+    assert_eq!(fw.brain().heading(), Dir::North);
+    let maze = fw.brain().maze();
+    assert_eq!(maze.side(Cell::new(0, 0), Dir::West), Side::Wall);
+    assert_eq!(
+        fw.brain().position(),
+        Cell::new(0, 1),
+        "it has decided again"
+    );
+}
+
+#[test]
+fn a_move_that_does_not_fit_the_motion_queue_ends_the_run_with_queue_full() {
+    let tables = Tables::new(&THESIS);
+    let mut fw = corridor_firmware(&tables);
+    let mut hw = MockBoard::new(THESIS.timer_hz);
+    fw.on_sensors(codes(CORRIDOR));
+    fw.start(&mut hw);
+    // The motors have taken the first move; no timer fires, so every move
+    // queued now stays queued: a straight cell each.
+    let ahead = Move {
+        turn: Rel::Front,
+        cells: 1,
+    };
+    for k in 0..QUEUE {
+        fw.queue_move(ahead, End::Cruise);
+        assert_eq!(fw.outcome(), None, "{} segments queued", k + 1);
+    }
+    fw.queue_move(ahead, End::Cruise);
+    assert_eq!(
+        (fw.state(), fw.outcome()),
+        (RunState::Done, Some(Outcome::QueueFull))
+    );
+    // The motion already queued still runs out: the motors go on.
+    assert!(hw.fire_next(&mut fw));
+}

@@ -1,0 +1,101 @@
+//! `mousetwin validate`: a robot's physics against first principles.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Result;
+use mousetwin::robot::Robot;
+use mousetwin::scene;
+use mousetwin::study::physics_checks::{self, Validation};
+
+/// Check a robot's physics against first principles (turn radius, lateral
+/// and longitudinal slip, lost steps).
+#[derive(clap::Args)]
+pub struct Validate {
+    /// Robot file (default: the built-in thesis-stepper robot).
+    robot: Option<PathBuf>,
+    /// Print the results as JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+impl Validate {
+    /// Runs the command: exits non-zero when a check fails.
+    pub fn run(self) -> Result<ExitCode> {
+        let robot = match &self.robot {
+            Some(p) => Robot::read(p)?,
+            None => scene::builtin().robot,
+        };
+        let v = physics_checks::validate(&robot);
+        let failures = v.failures();
+        if self.json {
+            println!("{}", serde_json::to_string_pretty(&v)?);
+        } else {
+            print_checks(&robot, &v, &failures);
+        }
+        Ok(if failures.is_empty() {
+            ExitCode::SUCCESS
+        } else {
+            ExitCode::FAILURE
+        })
+    }
+}
+
+/// The checks, one numbered block each, then the failures.
+fn print_checks(robot: &Robot, v: &Validation, failures: &[String]) {
+    println!("robot: {}", robot.name);
+    println!(
+        "1. turn radius (axle midpoint), kinematic R = (b/2)(vR+vL)/(vR-vL), b = {} mm",
+        robot.track_mm
+    );
+    println!(
+        "   {:>14} {:>12} {:>10} {:>8} {:>8} {:>12}",
+        "wheels cm/s", "kinematic m", "twin m", "diff", "v²/R/μg", "thesis m"
+    );
+    for c in &v.circles {
+        println!(
+            "   {:>14} {:>12.4} {:>10.4} {:>+7.2}% {:>8.3} {:>12}",
+            format!(
+                "({:.0}, {:.0})",
+                c.wheels_m_s.0 * 100.0,
+                c.wheels_m_s.1 * 100.0
+            ),
+            c.kinematic_m,
+            c.twin_m,
+            c.error * 100.0,
+            c.lateral_mu_g,
+            c.thesis_m.map_or("-".into(), |r| format!("{r:.3}"))
+        );
+    }
+    println!(
+        "2. lateral slip on a {:.2} m circle began at {:.3} μ·g (tyre model: {:.3}, the wheels' share of the weight)",
+        v.lateral.radius_m, v.lateral.onset_mu_g, v.lateral.predicted_mu_g
+    );
+    for l in &v.launches {
+        println!(
+            "3. launch at {:.2} μ·g: body {:.3} μ·g, tyres slid {:.1} mm (longest slide {:.0} ms): {}",
+            l.commanded_mu_g,
+            l.body_mu_g,
+            l.slid_m * 1000.0,
+            l.longest_slide_s * 1000.0,
+            if l.slipped { "wheels spin" } else { "no slip" }
+        );
+    }
+    for s in &v.step_trains {
+        println!("4. {}: {} steps lost", s.name, s.lost_steps);
+    }
+    println!(
+        "turn calibration: a search-speed arc ends {:.1} mm outside and {:.1} mm behind its kinematic end, {:.2}° short (robot file: turn_inset_mm {}, turn_lag_mm {})",
+        v.arc.outside_mm,
+        v.arc.behind_mm,
+        v.arc.under_deg,
+        robot.firmware.turn_inset_mm,
+        robot.firmware.turn_lag_mm
+    );
+    for f in failures {
+        println!("FAILED: {f}");
+    }
+    if failures.is_empty() {
+        println!("result: ok");
+    }
+}

@@ -1,0 +1,157 @@
+//! What a competition in the twin measured: each timed run, and the whole
+//! competition with how it ended.
+
+use serde::Serialize;
+
+use firmware_core::Outcome;
+
+use super::injector::Injected;
+use crate::physics::world::Pose;
+
+/// One timed run (start cell left to goal cell entered).
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct RunReport {
+    /// "search" or "fast".
+    pub kind: &'static str,
+    /// When the mouse left the start cell, s since the start key.
+    pub start_s: f64,
+    /// Run time, s.
+    pub time_s: f64,
+    /// Cells entered.
+    pub cells: u32,
+    /// 90° turns (a 180° turn counts 2).
+    pub turns: u32,
+    /// IEEE score: run time + maze time (to the run's end) / 30, less 10 s
+    /// when the mouse was never touched before the run.
+    pub score_s: f64,
+    /// Whether the handler had touched the mouse before the run (it then
+    /// has no 10 s bonus).
+    pub touched: bool,
+    /// Wall contacts begun during the run.
+    pub contacts: u32,
+    /// Motor steps lost during the run.
+    pub lost_steps: u64,
+    /// Largest tyre slip speed, m/s.
+    pub peak_slip_m_s: f64,
+    /// Largest lateral acceleration (10 ms mean) over μ·g.
+    pub peak_lateral_mu_g: f64,
+}
+
+/// Everything one competition in the twin measured.
+#[derive(Clone, Debug, Serialize)]
+pub struct TwinReport {
+    /// The maze.
+    pub maze: String,
+    /// The robot.
+    pub robot: String,
+    /// The strategy.
+    pub algorithm: &'static str,
+    /// Seed of the sensor noise.
+    pub seed: u64,
+    /// How the firmware's search ended ("solved", "no path", "stuck"), if it did.
+    pub outcome: Option<&'static str>,
+    /// The timed runs in order.
+    pub runs: Vec<RunReport>,
+    /// Simulated time from the start key to the end, s.
+    pub maze_time_s: f64,
+    /// Wall contacts in all.
+    pub contacts: u32,
+    /// Steps lost in all.
+    pub lost_steps: u64,
+    /// Largest tyre slip speed, m/s.
+    pub peak_slip_m_s: f64,
+    /// Largest lateral acceleration (10 ms mean) over μ·g.
+    pub peak_lateral_mu_g: f64,
+    /// Sides the firmware's map records differently from the real maze.
+    pub map_errors: u32,
+    /// Times the handler touched the mouse (put it back at the start).
+    pub touches: u32,
+    /// When the mouse was first farther than 45 mm from where the firmware
+    /// believed it was, s (it may have recovered since).
+    pub mislocalised_s: Option<f64>,
+    /// What the scene's faults injected.
+    pub injected: Injected,
+    /// Whether every fast run drove the cells of the brain's fast-run plan.
+    pub fast_path_followed: Option<bool>,
+    /// Why the competition failed, if it did.
+    pub failure: Option<String>,
+    /// Best run score, s.
+    pub best_score_s: Option<f64>,
+    /// Axle positions (x, y, heading): the start, then every 10 ms; for
+    /// pictures and logs.
+    #[serde(skip)]
+    pub trajectory: Vec<Pose>,
+    /// The firmware's map of the maze at the end.
+    #[serde(skip)]
+    pub known_walls: firmware_core::Maze,
+}
+
+impl TwinReport {
+    /// Whether the competition went as a user expects: no failure, the
+    /// maze solved, a fast run made on the planned path.
+    pub fn ok(&self) -> bool {
+        self.failure.is_none()
+    }
+}
+
+impl TwinReport {
+    /// The report of a competition about to start.
+    pub(super) fn new(
+        maze: String,
+        robot: String,
+        algorithm: &'static str,
+        seed: u64,
+        known_walls: firmware_core::Maze,
+    ) -> TwinReport {
+        TwinReport {
+            maze,
+            robot,
+            algorithm,
+            seed,
+            outcome: None,
+            runs: Vec::new(),
+            maze_time_s: 0.0,
+            contacts: 0,
+            lost_steps: 0,
+            peak_slip_m_s: 0.0,
+            peak_lateral_mu_g: 0.0,
+            map_errors: 0,
+            touches: 0,
+            mislocalised_s: None,
+            injected: Injected::default(),
+            fast_path_followed: None,
+            failure: None,
+            best_score_s: None,
+            trajectory: Vec::new(),
+            known_walls,
+        }
+    }
+
+    /// Why the competition failed when nothing failed on the way: how the
+    /// firmware ended (`outcome`), the runs timed, the fast runs made
+    /// (`fast_runs_done` of `fast_runs`).
+    pub(super) fn conclude(&mut self, outcome: Option<Outcome>, fast_runs: u8, fast_runs_done: u8) {
+        if self.failure.is_none() {
+            self.failure = match outcome {
+                Some(Outcome::Solved) if self.runs.is_empty() => {
+                    Some("the search ended without entering the goal".into())
+                }
+                Some(Outcome::Solved) => None,
+                Some(Outcome::SensorFault) => Some(
+                    "the search ended: sensor fault (at the start key the sensors did not see walls \
+                     left and right and an opening ahead, as the rules build the start cell: a \
+                     receiver is stuck, or the maze's start cell breaks that rule)"
+                        .into(),
+                ),
+                Some(o) => Some(format!("the search ended: {}", o.name())),
+                None => Some("the search did not finish in the time limit".into()),
+            };
+        }
+        if self.failure.is_none() && self.fast_path_followed == Some(false) {
+            self.failure = Some("a fast run left the brain's planned path".into());
+        }
+        if self.failure.is_none() && fast_runs > 0 && fast_runs_done == 0 {
+            self.failure = Some("no fast run was made".into());
+        }
+    }
+}
