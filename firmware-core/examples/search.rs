@@ -69,6 +69,7 @@ fn main() {
         heading: Dir::North,
         goals,
         strategy: Strategy::FloodFrl,
+        trips: 4,
     };
     let tables = Tables::new(&THESIS);
     let mut fw = Firmware::new(THESIS, &tables, &search).expect("the thesis robot fits");

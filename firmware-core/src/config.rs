@@ -1,7 +1,7 @@
 //! The robot-specific constants the firmware is built with, the
 //! acceleration tables made from them, and why a build cannot run.
 
-use crate::brain::ConfigError;
+use crate::brain::{ConfigError, MotionLimits};
 use crate::motion::accel::AccelTable;
 
 /// The robot-specific constants the firmware is built with.
@@ -59,12 +59,34 @@ pub struct Config {
     /// Time kept in hand to start a fast run (the run, the way home and a
     /// margin), ms: no fast run starts later than `time_limit_ms` less it.
     pub reserve_ms: u32,
-    /// Most start-to-goal trips of the search (at least 1).
-    pub search_trips: u8,
     /// Fast runs after the search run.
     pub fast_runs: u8,
     /// Competition time limit, ms.
     pub time_limit_ms: u32,
+}
+
+impl Config {
+    /// Inner and outer wheel radii of a continuous 90° turn, µm.
+    pub(crate) fn turn_radii(&self) -> (u64, u64) {
+        let radius = (self.cell_mm as u64 * 500).saturating_sub(self.turn_straight_um as u64);
+        let half_track = self.track_um as u64 / 2;
+        (radius.saturating_sub(half_track), radius + half_track)
+    }
+
+    /// The motion limits the fast-run plan assumes: the fast-run
+    /// acceleration and top speed, and a turn's centre speed, (1 + K)/2 of
+    /// the outer wheel's.
+    pub fn fast_limits(&self) -> MotionLimits {
+        let mm_s = |steps: u32| (steps as u64 * self.step_nm as u64 / 1_000_000) as u32;
+        let (r1, r2) = self.turn_radii();
+        let turn_centre = (self.fast_turn_speed as u64 * (r1 + r2) / (2 * r2)) as u32;
+        MotionLimits {
+            cell_mm: self.cell_mm,
+            accel_mm_s2: mm_s(self.fast_accel).max(1),
+            top_speed_mm_s: mm_s(self.fast_top_speed).max(1),
+            turn_speed_mm_s: mm_s(turn_centre).max(1),
+        }
+    }
 }
 
 /// The two acceleration tables; constant data (flash on the board).

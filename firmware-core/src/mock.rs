@@ -13,8 +13,8 @@ use crate::motion::motor::Motor;
 use crate::run::Firmware;
 
 /// The firmware constants the shipped robot file
-/// (`scenes/robots/thesis-stepper.ron`) gives on a 180 mm maze with four
-/// search trips, one fast run and a 900 s limit (a test in `tests/`
+/// (`scenes/robots/thesis-stepper.ron`) gives on a 180 mm maze with one
+/// fast run and a 900 s limit (a test in `tests/`
 /// checks that the two agree).
 pub const THESIS: Config = Config {
     timer_hz: 50_000_000,
@@ -38,7 +38,6 @@ pub const THESIS: Config = Config {
     edge_at_wall_start_um: 51_000,
     posture_gap: 12,
     reserve_ms: 60_000,
-    search_trips: 4,
     fast_runs: 1,
     time_limit_ms: 900_000,
 };

@@ -252,7 +252,7 @@ pub fn run_logged(
         });
     }
     let mut brain =
-        Brain::new(&file.search_config(strategy)).map_err(|reason| GridError::Config {
+        Brain::new(&file.search_config(strategy, u8::MAX)).map_err(|reason| GridError::Config {
             maze: name.clone(),
             reason,
         })?;

@@ -89,7 +89,7 @@ o---o---o---o---o
 
 /// Drives a brain through a maze with perfect sensing until it finishes.
 fn drive(m: &MazeFile, strategy: Strategy) -> Brain {
-    let mut brain = Brain::new(&m.search_config(strategy)).unwrap();
+    let mut brain = Brain::new(&m.search_config(strategy, u8::MAX)).unwrap();
     let (mut pos, mut heading) = (m.start, m.start_heading());
     for _ in 0..10_000 {
         brain.sense(grid::sense(m, pos, heading));
@@ -190,7 +190,7 @@ o---o---o---o
         &r.trajectory[..3],
         &[Cell::new(0, 0), Cell::new(0, 1), Cell::new(0, 2)]
     );
-    let start = Brain::new(&m.search_config(Strategy::Dfs)).unwrap();
+    let start = Brain::new(&m.search_config(Strategy::Dfs, u8::MAX)).unwrap();
     assert_eq!(start.heading(), Dir::North);
 }
 

@@ -130,6 +130,9 @@ pub struct SearchConfig {
     pub goals: CellSet,
     /// The search strategy.
     pub strategy: Strategy,
+    /// Most start-to-goal trips of the search (at least 1): a trip out
+    /// that would begin at the start past it ends the search there.
+    pub trips: u8,
 }
 
 /// A [`SearchConfig`] the brain cannot use.
@@ -160,6 +163,8 @@ pub struct Brain {
     goals: CellSet,
     start: Cell,
     strategy: Strategy,
+    /// The trip cap, and the trips out begun.
+    trips: (u8, u8),
     pos: Cell,
     heading: Dir,
     start_heading: Dir,
@@ -202,6 +207,7 @@ impl Brain {
             goals,
             start: config.start,
             strategy: config.strategy,
+            trips: (config.trips.max(1), 0),
             pos: config.start,
             heading: config.heading,
             start_heading: config.heading,
@@ -276,6 +282,21 @@ impl Brain {
     /// Chooses the next move and updates the believed position to where it
     /// leads, or says that the search is over.
     pub fn decide(&mut self) -> Decision {
+        // A new trip out begins at the start: not past the cap.
+        let (cap, done) = self.trips;
+        if self.pos == self.start && self.phase == Phase::ToGoal && done >= cap {
+            self.phase = Phase::Done;
+        }
+        let before = self.phase;
+        let decision = self.decide_here();
+        if before == Phase::ToGoal && self.phase != Phase::ToGoal {
+            self.trips.1 = done.saturating_add(1);
+        }
+        decision
+    }
+
+    /// [`Brain::decide`] within the trip cap.
+    fn decide_here(&mut self) -> Decision {
         // Each pass either moves, finishes or changes phase; a phase is
         // entered at most once per decision, so this ends.
         if self.lost {
@@ -332,12 +353,6 @@ impl Brain {
             }
         }
         Decision::Finished(Outcome::Stuck)
-    }
-
-    /// Ends the search where it stands (the run state machine's limit on
-    /// trips); the next decision reports how it ended.
-    pub fn end_search(&mut self) {
-        self.phase = Phase::Done;
     }
 
     /// The mouse turned in place by `rel` (at rest in a cell).
@@ -397,6 +412,7 @@ mod tests {
             heading,
             goals,
             strategy,
+            trips: 4,
         };
         Brain::new(&config).unwrap()
     }
@@ -419,6 +435,7 @@ mod tests {
             heading: Dir::North,
             goals,
             strategy: Strategy::Optimal,
+            trips: 4,
         };
         assert_eq!(Brain::new(&c).err(), Some(ConfigError::NoGoal));
         c.start = Cell::new(16, 0);

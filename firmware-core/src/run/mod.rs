@@ -25,7 +25,7 @@ use crate::config::{Config, FirmwareError, Tables};
 use crate::maze::Rel;
 use crate::motion::motor::Drive;
 use crate::motion::queue::{MotionQueue, Segment};
-use moves::{End, Place, turn_radii};
+use moves::{End, Place};
 use sensing::Pending;
 
 /// Steps before a cell edge at which the walls are read and the brain
@@ -110,7 +110,6 @@ pub struct Firmware<'t> {
     residual_nm: i64,
     facing_out: bool,
     fast_runs_done: u8,
-    trips: u8,
 }
 
 impl<'t> Firmware<'t> {
@@ -131,7 +130,6 @@ impl<'t> Firmware<'t> {
             return Err(FirmwareError::Geometry);
         }
         let brain = Brain::new(search).map_err(FirmwareError::Search)?;
-        let mm_s = |steps: u32| (steps as u64 * cfg.step_nm as u64 / 1_000_000) as u32;
         let f = cfg.timer_hz;
         let idx = Indexes {
             search: tables.search.index_for(f, cfg.search_speed),
@@ -140,16 +138,8 @@ impl<'t> Firmware<'t> {
             fast_turn: tables.fast.index_for(f, cfg.fast_turn_speed),
             fast_pivot: tables.fast.index_for(f, cfg.pivot_speed),
         };
-        // The time plan sees a turn's centre speed: (1 + K)/2 of the outer's.
-        let (r1, r2) = turn_radii(&cfg);
-        let turn_centre = (cfg.fast_turn_speed as u64 * (r1 + r2) / (2 * r2)) as u32;
         Ok(Firmware {
-            limits: MotionLimits {
-                cell_mm: cfg.cell_mm,
-                accel_mm_s2: mm_s(cfg.fast_accel).max(1),
-                top_speed_mm_s: mm_s(cfg.fast_top_speed).max(1),
-                turn_speed_mm_s: mm_s(turn_centre).max(1),
-            },
+            limits: cfg.fast_limits(),
             cfg,
             tables,
             brain,
@@ -177,7 +167,6 @@ impl<'t> Firmware<'t> {
             residual_nm: 0,
             facing_out: false,
             fast_runs_done: 0,
-            trips: 0,
         })
     }
 
@@ -296,17 +285,7 @@ impl<'t> Firmware<'t> {
     /// next move, or ends the search.
     fn decide_search(&mut self) {
         self.brain.sense(self.read_walls());
-        // A new trip out begins at the start: not past the limit.
-        let at_start = self.brain.position() == self.brain.start();
-        if at_start && self.brain.phase() == Phase::ToGoal && self.trips >= self.cfg.search_trips {
-            self.brain.end_search();
-        }
-        let before = self.brain.phase();
-        let decision = self.brain.decide();
-        if before == Phase::ToGoal && self.brain.phase() != Phase::ToGoal {
-            self.trips = self.trips.saturating_add(1);
-        }
-        match decision {
+        match self.brain.decide() {
             Decision::Go(mv) => self.queue_move(mv, End::Cruise),
             Decision::Finished(outcome @ (Outcome::Lost | Outcome::Stuck)) => {
                 // The map contradicts itself or the sensors: where the

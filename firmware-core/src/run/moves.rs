@@ -5,7 +5,6 @@
 
 use super::Firmware;
 use crate::brain::Move;
-use crate::config::Config;
 use crate::maze::Rel;
 use crate::motion::motor::{Leg, Profile};
 use crate::motion::queue::Segment;
@@ -28,13 +27,6 @@ pub(super) enum Place {
     Edge,
     /// At rest at a cell centre.
     Centre,
-}
-
-/// Inner and outer wheel radii of a continuous 90° turn, µm.
-pub(super) fn turn_radii(cfg: &Config) -> (u64, u64) {
-    let radius = (cfg.cell_mm as u64 * 500).saturating_sub(cfg.turn_straight_um as u64);
-    let half_track = cfg.track_um as u64 / 2;
-    (radius.saturating_sub(half_track), radius + half_track)
 }
 
 /// A quarter of the circumference of radius `r_um`, µm (π ≈ 355/113).
@@ -168,7 +160,7 @@ impl Firmware<'_> {
     /// A continuous 90° turn at the current speed, to (nearly) the next
     /// cell's edge: its radius is drawn in by the calibrated inset.
     pub(super) fn queue_arc(&mut self, turn: Rel) {
-        let (r1, r2) = turn_radii(&self.cfg);
+        let (r1, r2) = self.cfg.turn_radii();
         let inset = self.cfg.turn_inset_um as u64;
         let (r1, r2) = (r1.saturating_sub(inset), r2.saturating_sub(inset));
         let (inner, outer) = (

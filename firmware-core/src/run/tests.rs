@@ -27,6 +27,7 @@ fn corridor_firmware(tables: &Tables) -> Firmware<'_> {
         heading: Dir::North,
         goals,
         strategy: Strategy::FloodFrl,
+        trips: 4,
     };
     Firmware::new(THESIS, tables, &search).unwrap()
 }

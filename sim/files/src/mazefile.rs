@@ -38,8 +38,9 @@ impl MazeFile {
     }
 
     /// The firmware's search configuration for this maze: its size, start,
-    /// start heading and goals, and `strategy`.
-    pub fn search_config(&self, strategy: Strategy) -> SearchConfig {
+    /// start heading and goals, `strategy`, and at most `trips` trips from
+    /// the start to the goal.
+    pub fn search_config(&self, strategy: Strategy, trips: u8) -> SearchConfig {
         SearchConfig {
             width: self.maze.width(),
             height: self.maze.height(),
@@ -47,6 +48,7 @@ impl MazeFile {
             heading: self.start_heading(),
             goals: self.goals,
             strategy,
+            trips,
         }
     }
 }

@@ -178,7 +178,7 @@ impl Robot {
         &self,
         cell_mm: u32,
         wall_mm: f64,
-        (search_trips, fast_runs): (u8, u8),
+        fast_runs: u8,
         time_limit_s: f64,
     ) -> firmware_core::Config {
         let f = &self.firmware;
@@ -212,7 +212,6 @@ impl Robot {
             edge_at_wall_start_um: ((side_ahead + wall_mm / 2.0) * 1000.0).round().max(0.0) as u32,
             posture_gap: f.posture_gap,
             reserve_ms: (f.reserve_s * 1000.0).round() as u32,
-            search_trips: search_trips.max(1),
             fast_runs,
             time_limit_ms: (time_limit_s * 1000.0).round() as u32,
         }

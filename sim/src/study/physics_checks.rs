@@ -312,7 +312,7 @@ pub fn overdrive(robot: &Robot, beta: f64, rate: f64) -> StepTrain {
 /// The firmware's search and fast-run ramps (its own tables): up, ten
 /// cells at speed, down.
 pub fn firmware_ramps(robot: &Robot) -> Vec<StepTrain> {
-    let cfg = robot.firmware_config(180, 12.0, (1, 1), 900.0);
+    let cfg = robot.firmware_config(180, 12.0, 1, 900.0);
     let f = cfg.timer_hz as f64;
     let tables = firmware_core::Tables::new(&cfg);
     let cell_steps = (0.18 / robot.step_m()) as u32;
@@ -357,7 +357,7 @@ pub struct ArcOffset {
 /// straight on: the
 /// body against the pulses' kinematic pose 0.25 s after the arc.
 pub fn arc_offset(robot: &Robot) -> ArcOffset {
-    let cfg = robot.firmware_config(180, 12.0, (1, 1), 900.0);
+    let cfg = robot.firmware_config(180, 12.0, 1, 900.0);
     let step = robot.step_m();
     let rate = cfg.search_speed as f64;
     let beta = cfg.search_accel as f64;

@@ -78,11 +78,16 @@ pub fn run_with(loaded: &Loaded, mut options: Options) -> Result<TwinReport, Twi
     let cfg = robot.firmware_config(
         (CELL_M * 1000.0) as u32,
         WALL_M * 1000.0,
-        (scene.search_runs, scene.fast_runs),
+        scene.fast_runs,
         scene.time_limit_s,
     );
     let tables = Tables::new(&cfg);
-    let fw = Firmware::new(cfg, &tables, &file.search_config(loaded.strategy)).map_err(|e| {
+    let fw = Firmware::new(
+        cfg,
+        &tables,
+        &file.search_config(loaded.strategy, scene.search_runs),
+    )
+    .map_err(|e| {
         TwinError::Maze(format!(
             "{}: the firmware cannot use this maze: {e:?}",
             file.name

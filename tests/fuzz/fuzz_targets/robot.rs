@@ -11,7 +11,7 @@ use mousetwin_files::robot::Robot;
 fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else { return };
     let Ok(robot) = Robot::parse(Path::new("fuzz.ron"), text) else { return };
-    let cfg = robot.firmware_config(180, 12.0, (4, 1), 900.0);
+    let cfg = robot.firmware_config(180, 12.0, 1, 900.0);
     let tables = Tables::new(&cfg);
     let mut goals = CellSet::new();
     goals.insert(Cell::new(7, 7));
@@ -22,6 +22,7 @@ fuzz_target!(|data: &[u8]| {
         heading: Dir::North,
         goals,
         strategy: Strategy::Optimal,
+        trips: 4,
     };
     let _ = Firmware::new(cfg, &tables, &search);
 });
