@@ -9,6 +9,7 @@ use firmware_core::{
 
 use crate::log::record::{Event, Frame, Recorder, RunInfo};
 use crate::mazefile::MazeFile;
+use crate::scene::Loaded;
 
 /// Why a grid run could not be made.
 #[derive(Debug, thiserror::Error)]
@@ -129,13 +130,38 @@ pub fn true_shortest(file: &MazeFile) -> Option<u32> {
         .map(u32::from)
 }
 
+/// What the grid twin gives the brain, as the firmware of a robot and
+/// scene has it: the fast run's motion limits and the search's trip cap.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Settings {
+    /// The motion limits of the time-cost plan (the robot's fast run).
+    pub limits: MotionLimits,
+    /// Most start-to-goal trips of the search.
+    pub trips: u8,
+}
+
+impl Settings {
+    /// The settings of a scene's robot and competition.
+    pub fn of(loaded: &Loaded) -> Settings {
+        Settings {
+            limits: crate::firmware_config(loaded).fast_limits(),
+            trips: loaded.scene.search_runs,
+        }
+    }
+
+    /// The settings of the built-in scene (the thesis robot, four trips).
+    pub fn builtin() -> Settings {
+        Settings::of(&crate::scene::builtin())
+    }
+}
+
 /// Runs the search and the fast run of `strategy` on a maze.
 pub fn run(
     file: &MazeFile,
     strategy: Strategy,
-    limits: &MotionLimits,
+    settings: &Settings,
 ) -> Result<GridReport, GridError> {
-    run_logged(file, strategy, limits, &mut [])
+    run_logged(file, strategy, settings, &mut [])
 }
 
 /// The grid twin's log: a frame at every cell the mouse stops in, on the
@@ -233,10 +259,14 @@ impl GridLog<'_, '_> {
 /// at every cell the mouse stops in, on the clock of the motion limits'
 /// cost model, with the walls of the cell as the sensors see them. The
 /// recorders are begun here and finished by the caller.
+///
+/// As the firmware does: the search stops at the trip cap, and at its end
+/// the mouse turns in the start cell to face out (that turn counts in the
+/// search) before the fast run is planned.
 pub fn run_logged(
     file: &MazeFile,
     strategy: Strategy,
-    limits: &MotionLimits,
+    settings: &Settings,
     recorders: &mut [&mut dyn Recorder],
 ) -> Result<GridReport, GridError> {
     let name = file.name.clone();
@@ -252,11 +282,12 @@ pub fn run_logged(
         });
     }
     let mut brain =
-        Brain::new(&file.search_config(strategy, u8::MAX)).map_err(|reason| GridError::Config {
-            maze: name.clone(),
-            reason,
+        Brain::new(&file.search_config(strategy, settings.trips)).map_err(|reason| {
+            GridError::Config {
+                maze: name.clone(),
+                reason,
+            }
         })?;
-    let (mut pos, mut heading) = (file.start, file.start_heading());
     let mut log = GridLog {
         recorders,
         t_s: 0.0,
@@ -264,16 +295,92 @@ pub fn run_logged(
         steps: None,
     };
     log.begin(file);
+    let mut s = search(file, &mut brain, &settings.limits, &mut log)?;
+    if s.pos == file.start {
+        let out = s.heading.rel_to(file.start_heading());
+        brain.turn_in_place(out);
+        s.heading = file.start_heading();
+        s.turns += out.quarter_turns();
+    }
+    let mut fewest = None;
+    let mut timed = None;
+    if s.outcome == Outcome::Solved {
+        let mut probe = brain.clone();
+        let mut quiet = GridLog {
+            recorders: &mut [],
+            t_s: 0.0,
+            walls: None,
+            steps: None,
+        };
+        let (limits, at) = (&settings.limits, (s.pos, s.heading));
+        fewest = follow(
+            &mut probe,
+            file,
+            RouteKind::FewestCells,
+            limits,
+            at,
+            &mut quiet,
+        )?;
+        log.event(Event::RunStart("fast"));
+        let start_s = log.t_s;
+        timed = follow(&mut brain, file, RouteKind::LeastTime, limits, at, &mut log)?;
+        if timed.is_some() {
+            log.event(Event::Goal("fast", log.t_s - start_s));
+        }
+    }
+    log.event(Event::End(
+        (s.outcome != Outcome::Solved).then(|| format!("the search ended: {}", s.outcome.name())),
+    ));
+    let true_shortest = true_shortest(file);
+    let is_shortest = matches!((&fewest, true_shortest), (Some(f), Some(t)) if f.cells == t);
+    let fast_run = timed.as_ref().map(|t| (t.turns, t.effective));
+    Ok(GridReport {
+        maze: name,
+        algorithm: strategy.name(),
+        outcome: s.outcome,
+        cells_to_goal: brain.cells_to_goal(),
+        search_cells: s.cells,
+        search_turns: s.turns,
+        score: mms_score(s.to_goal, (s.turns, s.cells as f64), fast_run),
+        fewest,
+        timed,
+        true_shortest,
+        is_shortest,
+        trajectory: s.trajectory,
+    })
+}
+
+/// Where a grid search ended and what it counted.
+struct Search {
+    outcome: Outcome,
+    pos: Cell,
+    heading: Dir,
+    turns: u32,
+    cells: u32,
+    /// Turns and effective distance from the start to the goal, if reached.
+    to_goal: Option<(u32, f64)>,
+    trajectory: Vec<Cell>,
+}
+
+/// The search: the brain senses the true walls of each cell it enters and
+/// decides, until it is done.
+fn search(
+    file: &MazeFile,
+    brain: &mut Brain,
+    limits: &MotionLimits,
+    log: &mut GridLog,
+) -> Result<Search, GridError> {
+    let (mut pos, mut heading) = (file.start, file.start_heading());
     log.event(Event::RunStart("search"));
-    log.at(0, file, &brain, pos, heading);
+    log.at(0, file, brain, pos, heading);
     let mut trajectory = vec![pos];
     let (mut turns, mut cells) = (0u32, 0u32);
-    let mut to_goal_run: Option<(u32, f64)> = None;
+    let mut to_goal: Option<(u32, f64)> = None;
     let limit = 64 * (file.maze.width() * file.maze.height()) as u32;
     let outcome = loop {
         if cells > limit {
             return Err(GridError::NoEnd {
-                maze: name,
+                maze: file.name.clone(),
                 moves: limit,
             });
         }
@@ -287,82 +394,38 @@ pub fn run_logged(
                 trajectory.push(pos);
                 let us = limits.straight_us(mv.cells as u32)
                     + mv.turn.quarter_turns() as u64 * limits.turn_us();
-                log.at(us, file, &brain, pos, heading);
-                if to_goal_run.is_none() && file.goals.contains(pos) {
-                    to_goal_run = Some((turns, cells as f64));
+                log.at(us, file, brain, pos, heading);
+                if to_goal.is_none() && file.goals.contains(pos) {
+                    to_goal = Some((turns, cells as f64));
                     log.event(Event::Goal("search", log.t_s));
                 }
             }
         }
     };
-    let total_search = (turns, cells as f64);
-    let mut fewest = None;
-    let mut timed = None;
-    let mut fast_run: Option<(u32, f64)> = None;
-    if outcome == Outcome::Solved {
-        let mut probe = brain.clone();
-        fewest = follow(
-            &mut probe,
-            file,
-            RouteKind::FewestCells,
-            limits,
-            pos,
-            heading,
-            &mut GridLog {
-                recorders: &mut [],
-                t_s: 0.0,
-                walls: None,
-                steps: None,
-            },
-        )?;
-        log.event(Event::RunStart("fast"));
-        let start_s = log.t_s;
-        timed = follow(
-            &mut brain,
-            file,
-            RouteKind::LeastTime,
-            limits,
-            pos,
-            heading,
-            &mut log,
-        )?;
-        fast_run = timed.as_ref().map(|t| (t.turns, t.effective));
-        if timed.is_some() {
-            log.event(Event::Goal("fast", log.t_s - start_s));
-        }
-    }
-    log.event(Event::End(
-        (outcome != Outcome::Solved).then(|| format!("the search ended: {}", outcome.name())),
-    ));
-    let true_shortest = true_shortest(file);
-    let is_shortest = matches!((&fewest, true_shortest), (Some(f), Some(t)) if f.cells == t);
-    let score = match (to_goal_run, fast_run) {
-        (None, _) => 2000.0,
-        (Some(search), fast) => {
-            let runs = [Some(search), fast];
-            let best = runs
-                .iter()
-                .flatten()
-                .map(|(t, e)| *t as f64 + e)
-                .fold(f64::INFINITY, f64::min);
-            let (ft, fe) = fast.unwrap_or((0, 0.0));
-            best + 0.1 * ((total_search.0 + ft) as f64 + total_search.1 + fe)
-        }
-    };
-    Ok(GridReport {
-        maze: name,
-        algorithm: strategy.name(),
+    Ok(Search {
         outcome,
-        cells_to_goal: brain.cells_to_goal(),
-        search_cells: cells,
-        search_turns: turns,
-        fewest,
-        timed,
-        true_shortest,
-        is_shortest,
-        score,
+        pos,
+        heading,
+        turns,
+        cells,
+        to_goal,
         trajectory,
     })
+}
+
+/// The mms score: the best run's turns and effective distance, plus a
+/// tenth of all turns and distance; 2000 when the goal was never reached.
+fn mms_score(to_goal: Option<(u32, f64)>, search: (u32, f64), fast: Option<(u32, f64)>) -> f64 {
+    let Some(to_goal) = to_goal else {
+        return 2000.0;
+    };
+    let best = [Some(to_goal), fast]
+        .iter()
+        .flatten()
+        .map(|(t, e)| *t as f64 + e)
+        .fold(f64::INFINITY, f64::min);
+    let (ft, fe) = fast.unwrap_or((0, 0.0));
+    best + 0.1 * ((search.0 + ft) as f64 + search.1 + fe)
 }
 
 fn drive(file: &MazeFile, mut pos: Cell, heading: Dir, mv: Move) -> Result<(Cell, Dir), GridError> {
@@ -388,8 +451,7 @@ fn follow(
     file: &MazeFile,
     kind: RouteKind,
     limits: &MotionLimits,
-    mut pos: Cell,
-    mut heading: Dir,
+    (mut pos, mut heading): (Cell, Dir),
     log: &mut GridLog,
 ) -> Result<Option<PathStats>, GridError> {
     if brain.plan_fast_run(kind, limits).is_none() {

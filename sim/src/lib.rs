@@ -23,14 +23,17 @@ pub mod twin;
 
 pub use mousetwin_files::{fault, mazefile, robot, ron_file, scene};
 
-use firmware_core::MotionLimits;
+use physics::world::{CELL_M, WALL_M};
 
-/// The motion limits the grid twin's time-cost plan assumes: 180 mm cells,
-/// 2 m/s² (0.29 g, well inside μ·g = 6.87 m/s² for μ = 0.7), 1 m/s top
-/// speed, 0.3 m/s through turns.
-pub const GRID_LIMITS: MotionLimits = MotionLimits {
-    cell_mm: 180,
-    accel_mm_s2: 2000,
-    top_speed_mm_s: 1000,
-    turn_speed_mm_s: 300,
-};
+/// The firmware constants a scene flashes: its robot's, on the classic
+/// pitch (every maze is built at it), with the scene's fast runs and time
+/// limit. Both twins run the firmware with them.
+pub fn firmware_config(loaded: &scene::Loaded) -> firmware_core::Config {
+    let scene = &loaded.scene;
+    loaded.robot.firmware_config(
+        (CELL_M * 1000.0) as u32,
+        WALL_M * 1000.0,
+        scene.fast_runs,
+        scene.time_limit_s,
+    )
+}

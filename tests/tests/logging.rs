@@ -181,7 +181,7 @@ fn a_recorded_grid_run_holds_every_cell_it_stopped_in_and_a_true_map() {
     let report = mousetwin::grid::run_logged(
         &file,
         firmware_core::Strategy::Optimal,
-        &mousetwin::GRID_LIMITS,
+        &mousetwin::grid::Settings::builtin(),
         &mut [&mut log],
     )
     .unwrap();

@@ -105,13 +105,21 @@ fn kerikun_mazes_are_read_and_solved_where_fully_known() {
             // 64 × 64 is larger than the firmware's 32 × 32 storage.
             Err(e) => assert!(name.starts_with("64"), "{name}: {e}"),
             Ok(m) if !m.maze.is_complete() => {
-                let e = mousetwin::grid::run(&m, Strategy::Optimal, &mousetwin::GRID_LIMITS)
-                    .unwrap_err();
+                let e = mousetwin::grid::run(
+                    &m,
+                    Strategy::Optimal,
+                    &mousetwin::grid::Settings::builtin(),
+                )
+                .unwrap_err();
                 assert!(e.to_string().contains("unknown walls"), "{e}");
             }
             Ok(m) => {
-                let r =
-                    mousetwin::grid::run(&m, Strategy::Optimal, &mousetwin::GRID_LIMITS).unwrap();
+                let r = mousetwin::grid::run(
+                    &m,
+                    Strategy::Optimal,
+                    &mousetwin::grid::Settings::builtin(),
+                )
+                .unwrap();
                 if r.true_shortest.is_some() {
                     assert!(r.is_shortest, "{name}");
                     solved += 1;

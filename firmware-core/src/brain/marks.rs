@@ -61,6 +61,11 @@ impl Brain {
             if !(self.has_parent.contains(other) || other == self.start) {
                 continue;
             }
+            // A child of this cell (walked back from) closes no loop: the
+            // two are joined by the tree edge between them.
+            if self.parent(other) == Some(dir.opposite()) {
+                continue;
+            }
             // Both chains up to their common ancestor form the loop.
             let mut on_a = CellSet::new();
             let mut cell = pos;

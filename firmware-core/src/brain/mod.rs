@@ -282,17 +282,22 @@ impl Brain {
     /// Chooses the next move and updates the believed position to where it
     /// leads, or says that the search is over.
     pub fn decide(&mut self) -> Decision {
-        // A new trip out begins at the start: not past the cap.
-        let (cap, done) = self.trips;
-        if self.pos == self.start && self.phase == Phase::ToGoal && done >= cap {
+        // A new trip out begins at the start (as after a touch): not past
+        // the cap.
+        if self.pos == self.start && self.phase == Phase::ToGoal && !self.trip_left() {
             self.phase = Phase::Done;
         }
         let before = self.phase;
         let decision = self.decide_here();
         if before == Phase::ToGoal && self.phase != Phase::ToGoal {
-            self.trips.1 = done.saturating_add(1);
+            self.trips.1 = self.trips.1.saturating_add(1);
         }
         decision
+    }
+
+    /// Whether the trip cap allows another trip out to the goal.
+    fn trip_left(&self) -> bool {
+        self.trips.1 < self.trips.0
     }
 
     /// [`Brain::decide`] within the trip cap.
@@ -321,7 +326,8 @@ impl Brain {
                 Phase::ToGoal => self.step_to_goal(),
                 Phase::Explore => self.explore_step(),
                 Phase::SearchBack if self.pos == self.start => {
-                    self.phase = if self.proven() {
+                    // Out again unless proven, and not past the trip cap.
+                    self.phase = if self.proven() || !self.trip_left() {
                         Phase::Done
                     } else {
                         Phase::ToGoal

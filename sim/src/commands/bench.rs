@@ -7,7 +7,6 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use clap::Subcommand;
 use firmware_core::Strategy;
-use mousetwin::GRID_LIMITS;
 use mousetwin::grid;
 use mousetwin::scene;
 use mousetwin::study::compare;
@@ -65,13 +64,14 @@ impl Bench {
 /// Host time of full grid-twin searches, the median per maze.
 fn search(paths: &[PathBuf], algorithm: Strategy, repeat: usize) -> Result<ExitCode> {
     let (mazes, _) = read_mazes(paths)?;
+    let settings = grid::Settings::builtin();
     let bar = progress(mazes.len());
     let mut per_search = Vec::new();
     for m in &mazes {
         let mut times = Vec::new();
         for _ in 0..repeat {
             let t = Instant::now();
-            let r = grid::run(m, algorithm, &GRID_LIMITS);
+            let r = grid::run(m, algorithm, &settings);
             times.push(t.elapsed().as_secs_f64() * 1e3);
             std::hint::black_box(&r);
         }

@@ -5,7 +5,6 @@ use std::process::ExitCode;
 
 use anyhow::Result;
 use firmware_core::{Outcome, Strategy};
-use mousetwin::GRID_LIMITS;
 use mousetwin::grid;
 use mousetwin::mazefile;
 
@@ -28,7 +27,12 @@ impl Solve {
     pub fn run(self) -> Result<ExitCode> {
         let file = load_maze(self.maze.as_deref())?;
         let mut logs = Logs::open(&self.logs)?;
-        let r = grid::run_logged(&file, self.algorithm, &GRID_LIMITS, &mut logs.recorders())?;
+        let r = grid::run_logged(
+            &file,
+            self.algorithm,
+            &grid::Settings::builtin(),
+            &mut logs.recorders(),
+        )?;
         logs.finish()?;
         println!("maze: {}  algorithm: {}", r.maze, r.algorithm);
         println!("outcome: {}", r.outcome.name());

@@ -4,12 +4,11 @@
 use firmware_core::{Outcome, Strategy};
 use rayon::prelude::*;
 
-use crate::GRID_LIMITS;
 use crate::grid::{self, GridReport};
 use crate::mazefile::MazeFile;
 
-/// Runs every strategy on every maze, in parallel; `tick` is called once per
-/// finished run.
+/// Runs every strategy on every maze with the built-in robot and scene's
+/// settings, in parallel; `tick` is called once per finished run.
 pub fn run_all(
     mazes: &[MazeFile],
     strategies: &[Strategy],
@@ -19,9 +18,10 @@ pub fn run_all(
         .iter()
         .flat_map(|m| strategies.iter().map(move |&s| (m, s)))
         .collect();
+    let settings = grid::Settings::builtin();
     jobs.par_iter()
         .map(|(m, s)| {
-            let r = grid::run(m, *s, &GRID_LIMITS);
+            let r = grid::run(m, *s, &settings);
             tick();
             r
         })

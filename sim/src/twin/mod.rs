@@ -28,7 +28,7 @@ pub use report::{RunReport, TwinReport};
 use crate::log::record::{Event, Recorder, RunInfo};
 use crate::physics::ir::{IrSensors, Reading};
 use crate::physics::mouse::Mouse;
-use crate::physics::world::{CELL_M, Pose, WALL_M, cell_pose};
+use crate::physics::world::{Pose, cell_pose};
 use crate::scene::Loaded;
 use board::SimBoard;
 use clock::Clock;
@@ -75,12 +75,7 @@ pub fn run_with(loaded: &Loaded, mut options: Options) -> Result<TwinReport, Twi
             file.name, c.x, c.y
         )));
     }
-    let cfg = robot.firmware_config(
-        (CELL_M * 1000.0) as u32,
-        WALL_M * 1000.0,
-        scene.fast_runs,
-        scene.time_limit_s,
-    );
+    let cfg = crate::firmware_config(loaded);
     let tables = Tables::new(&cfg);
     let fw = Firmware::new(
         cfg,
