@@ -32,7 +32,7 @@ pub const THESIS: Config = Config {
     turn_lag_um: 1_100,
     search_continuous_turns: true,
     fast_continuous_turns: true,
-    align_um: 26_000,
+    align_um: 31_000,
     edge_at_front_um: 16_000,
     edge_at_wall_end_um: 39_000,
     edge_at_wall_start_um: 51_000,

@@ -18,6 +18,27 @@ fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
+/// `../shared/mazes/classic`: a failure under CI (which has it), elsewhere
+/// None with a notice past the test harness's capture.
+fn shared_classic() -> Option<PathBuf> {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/mazes/classic");
+    if dir.is_dir() {
+        return Some(dir);
+    }
+    assert!(
+        std::env::var_os("CI").is_none(),
+        "{} is absent, and CI has it",
+        dir.display()
+    );
+    use std::io::Write;
+    let _ = writeln!(
+        std::io::stderr(),
+        "notice: {} is absent; skipping",
+        dir.display()
+    );
+    None
+}
+
 fn temp(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("mousetwin-cli-{}-{name}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -76,7 +97,24 @@ fn bad_input_fails_with_a_located_message() {
     );
     let o = mousetwin(&["solve", dir.join("none.txt").to_str().unwrap()]);
     assert!(!o.status.success());
-    assert!(stderr(&o).contains("none.txt"));
+    let err = stderr(&o);
+    assert!(err.contains("none.txt"), "{err}");
+    // The cause once, not once more as the error's source.
+    assert_eq!(err.matches("No such file").count(), 1, "{err}");
+    let o = mousetwin(&["validate", dir.join("none.ron").to_str().unwrap()]);
+    let err = stderr(&o);
+    assert!(!o.status.success() && err.contains("none.ron"), "{err}");
+    assert_eq!(err.matches("No such file").count(), 1, "{err}");
+    // A problem of the maze as a whole names the file, no line 0 or column 0.
+    let one = dir.join("one.txt");
+    std::fs::write(&one, "o---o\n| S |\no---o\n").unwrap();
+    let o = mousetwin(&["maze", "validate", one.to_str().unwrap()]);
+    let err = stderr(&o);
+    assert!(!o.status.success(), "{err}");
+    assert!(
+        err.contains(&format!("{}: expected a maze whose centre", one.display())),
+        "{err}"
+    );
 }
 
 #[test]
@@ -125,11 +163,9 @@ fn generate_validate_convert_and_compare_work_together() {
 
 #[test]
 fn compare_on_the_shared_classic_mazes_reports_two_unsolvable() {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/mazes/classic");
-    if !dir.is_dir() {
-        println!("notice: {} is absent; skipping", dir.display());
+    let Some(dir) = shared_classic() else {
         return;
-    }
+    };
     let o = mousetwin(&[
         "compare",
         dir.to_str().unwrap(),
@@ -252,6 +288,79 @@ fn ctrl_c_ends_a_logged_run_with_a_finished_mcap_file() {
     let summary = mcap::Summary::read(&bytes).unwrap().expect("a summary");
     assert_eq!(summary.channels.len(), 12);
     assert!(mcap::MessageStream::new(&bytes).unwrap().all(|m| m.is_ok()));
+}
+
+#[test]
+fn ctrl_c_stops_a_batch_promptly_keeping_every_finished_line_and_summarising_them() {
+    let dir = temp("batch-interrupt");
+    let mazes = dir.join("mazes");
+    std::fs::create_dir_all(&mazes).unwrap();
+    for seed in 0..12 {
+        let path = mazes.join(format!("m{seed}.txt"));
+        let o = mousetwin(&[
+            "maze",
+            "generate",
+            "--seed",
+            &seed.to_string(),
+            "-o",
+            path.to_str().unwrap(),
+        ]);
+        assert!(o.status.success());
+    }
+    let lines = dir.join("lines.jsonl");
+    let child = Command::new(env!("CARGO_BIN_EXE_mousetwin"))
+        .args([
+            "batch",
+            mazes.to_str().unwrap(),
+            "--jobs",
+            "1",
+            "--output",
+            lines.to_str().unwrap(),
+        ])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Once the first maze has finished, interrupt it as a user would.
+    let t0 = std::time::Instant::now();
+    while std::fs::read_to_string(&lines).map_or(true, |s| s.lines().count() == 0) {
+        assert!(t0.elapsed().as_secs() < 120, "no maze finished in 120 s");
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    let killed = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&lines).unwrap();
+    let finished: Vec<serde_json::Value> = text
+        .lines()
+        .map(|l| serde_json::from_str(l).expect("every line written is whole JSON"))
+        .collect();
+    assert!(
+        !finished.is_empty() && finished.len() < 12,
+        "{} lines",
+        finished.len()
+    );
+    assert!(
+        finished.iter().all(|l| l["failure"]
+            .as_str()
+            .is_none_or(|f| !f.contains("interrupted"))),
+        "a run cut short is not written as a line"
+    );
+    let err = stderr(&o);
+    assert!(
+        err.contains(&format!(
+            "interrupted: {} of 12 mazes finished",
+            finished.len()
+        )),
+        "{err}"
+    );
+    assert!(
+        err.contains(&format!("{} mazes (", finished.len())),
+        "{err}"
+    );
 }
 
 #[test]
@@ -397,11 +506,9 @@ fn sweep_runs_each_value_and_plots_fast_time_against_it() {
 #[test]
 fn output_cut_short_by_a_closed_pipe_ends_quietly() {
     use std::io::Read;
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/mazes/classic");
-    if !dir.is_dir() {
-        println!("notice: {} is absent; skipping", dir.display());
+    let Some(dir) = shared_classic() else {
         return;
-    }
+    };
     // About a megabyte of JSON, far more than a pipe holds.
     let mut child = Command::new(env!("CARGO_BIN_EXE_mousetwin"))
         .args(["compare", dir.to_str().unwrap(), "--format", "json"])

@@ -2,6 +2,7 @@
 //! competition mazes and reading the project's own.
 #![warn(missing_docs)]
 
+use std::io::Write;
 use std::path::PathBuf;
 
 /// The repository root.
@@ -9,19 +10,27 @@ pub fn repo_root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
 }
 
-/// `../shared/mazes/<set>` beside the repository, or None (with a printed
-/// notice) where it is absent, so that a test can skip.
+/// `../shared/mazes/<set>` beside the repository. Where it is absent: under
+/// CI (the `CI` variable set, as CI has it) the test fails; elsewhere None,
+/// with a notice on the terminal (written past the test harness's capture,
+/// so that a skip is seen), and the test skips that part.
 pub fn shared_mazes(set: &str) -> Option<PathBuf> {
     let dir = repo_root().join("../shared/mazes").join(set);
     if dir.is_dir() {
-        Some(dir)
-    } else {
-        println!(
-            "notice: {} is absent; skipping the shared-maze part of this test",
-            dir.display()
-        );
-        None
+        return Some(dir);
     }
+    assert!(
+        std::env::var_os("CI").is_none(),
+        "{} is absent, and CI has it: the test cannot run",
+        dir.display()
+    );
+    // The harness captures print!; a write to the stderr handle is seen.
+    let _ = writeln!(
+        std::io::stderr(),
+        "notice: {} is absent; skipping the shared-maze part of this test",
+        dir.display()
+    );
+    None
 }
 
 /// Every maze file of `../shared/mazes/<set>`, read (each must read), or

@@ -38,11 +38,9 @@ fn assert_stopped_safely(r: &TwinReport, outcomes: &[&str]) {
         r.failure.as_deref(),
         Some(format!("the search ended: {outcome}").as_str())
     );
-    assert!(
-        !r.failure.as_deref().unwrap_or("").contains("crash"),
-        "{:?}",
-        r.failure
-    );
+    // No wall touched on the way to the stop (a crash would have been the
+    // failure above; this is any contact at all).
+    assert_eq!(r.contacts, 0, "{:?}", r.failure);
     // The twin watches the mouse to rest once the firmware is done.
     let [a, .., b] = &r.trajectory[r.trajectory.len() - 4..] else {
         unreachable!()

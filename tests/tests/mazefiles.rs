@@ -187,14 +187,25 @@ fn files_are_read_by_extension_and_io_errors_name_the_file() {
 }
 
 #[test]
-fn every_shared_maze_file_reads_or_fails_with_a_located_error() {
+fn every_shared_maze_file_reads_back_the_same_or_fails_with_a_located_error() {
     for set in ["classic", "halfsize", "training", "kerikun"] {
         let Some(dir) = mousetwin_tests::shared_mazes(set) else {
             continue;
         };
         for p in mousetwin::maze::maze_paths(&[dir]).unwrap() {
             match mazefile::read(&p) {
-                Ok(m) => assert!(m.maze.width() >= 1),
+                Ok(m) => {
+                    // Written out and read again (kerikun keeps unknown
+                    // walls), it is the same maze: walls, start and goals.
+                    let text = mazefile::to_kerikun(&m).unwrap();
+                    let back = mazefile::parse(&text, "back.maze", Format::Kerikun).unwrap();
+                    assert_eq!(
+                        (&back.maze, back.start, &back.goals),
+                        (&m.maze, m.start, &m.goals),
+                        "{}",
+                        p.display()
+                    );
+                }
                 Err(e) => {
                     let s = e.to_string();
                     assert!(

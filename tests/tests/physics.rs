@@ -95,3 +95,13 @@ fn the_whole_validation_passes_on_the_default_robot() {
     let v = physics_checks::validate(&r);
     assert_eq!(v.failures(), Vec::<String>::new());
 }
+
+#[test]
+fn the_firmware_tests_mock_config_is_what_the_shipped_robot_file_flashes() {
+    // firmware-core's unit tests and example run on mock::THESIS; it must
+    // stay the config scenes/robots/thesis-stepper.ron gives (default scene).
+    assert_eq!(
+        mousetwin::firmware_config(&scene::builtin()),
+        firmware_core::mock::THESIS
+    );
+}

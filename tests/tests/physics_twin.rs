@@ -3,11 +3,12 @@
 
 use mousetwin::mazefile::{self, Format};
 use mousetwin::scene;
-use mousetwin::twin;
+use mousetwin::{grid, twin};
 
 #[test]
 fn the_default_scene_searches_and_makes_a_clean_fast_run_on_the_plan() {
-    let r = twin::run(&scene::builtin()).unwrap();
+    let loaded = scene::builtin();
+    let r = twin::run(&loaded).unwrap();
     assert_eq!(r.failure, None);
     assert_eq!(r.outcome, Some("solved"));
     assert_eq!((r.contacts, r.lost_steps), (0, 0));
@@ -15,13 +16,26 @@ fn the_default_scene_searches_and_makes_a_clean_fast_run_on_the_plan() {
     let kinds: Vec<_> = r.runs.iter().map(|run| run.kind).collect();
     assert_eq!(kinds.first(), Some(&"search"));
     assert_eq!(kinds.last(), Some(&"fast"));
-    // The judge counts the same cells as the brain's plan: 26 cells from
-    // the start to the goal.
-    assert_eq!(r.runs.last().unwrap().cells, 26);
+    // The judge counts the same cells as the brain's plan (the grid twin's
+    // fast run with the same settings, the same firmware brain).
+    let plan = grid::run(&loaded.maze, loaded.strategy, &grid::Settings::of(&loaded)).unwrap();
+    let planned = plan.timed.expect("a fast-run plan").cells;
+    assert_eq!(r.runs.last().unwrap().cells, planned);
     // The firmware's map agrees with the maze wherever it knows a wall.
     assert_eq!(r.map_errors, 0);
-    // The firmware keeps its accelerations below half of μ·g on straights
-    // and in turns (the robot file's margin): no sustained sliding.
+    // The firmware keeps its accelerations inside the robot file's grip
+    // margin (half of μ·g) on straights and in turns, as the judge
+    // measures them (10 ms means), in every run and in the whole run.
+    let margin = loaded.robot.grip_margin;
+    for run in &r.runs {
+        assert!(
+            run.peak_lateral_mu_g < margin,
+            "{}: {}",
+            run.kind,
+            run.peak_lateral_mu_g
+        );
+    }
+    assert!(r.peak_lateral_mu_g < margin, "{}", r.peak_lateral_mu_g);
     let fast = r.runs.last().unwrap();
     assert!(fast.time_s < r.runs[0].time_s);
 }

@@ -109,11 +109,16 @@ pub struct ParseError {
 
 impl fmt::Display for ParseError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "{}:{}:{}: expected {}",
-            self.file, self.line, self.column, self.expected
-        )
+        // A problem of the file (or line) as a whole names no line (column).
+        match (self.line, self.column) {
+            (0, _) => write!(f, "{}: expected {}", self.file, self.expected),
+            (line, 0) => write!(f, "{}:{line}: expected {}", self.file, self.expected),
+            (line, column) => write!(
+                f,
+                "{}:{line}:{column}: expected {}",
+                self.file, self.expected
+            ),
+        }
     }
 }
 
@@ -121,12 +126,12 @@ impl fmt::Display for ParseError {
 #[derive(Debug, thiserror::Error)]
 pub enum ReadError {
     /// The file could not be opened or read.
-    #[error("{file}: {source}")]
+    #[error("{file}: {cause}")]
     Io {
         /// The path.
         file: String,
-        /// The cause.
-        source: std::io::Error,
+        /// The cause (shown in the message, not chained: said once).
+        cause: std::io::Error,
     },
     /// The file was read but is not a maze of its format.
     #[error(transparent)]
@@ -136,9 +141,9 @@ pub enum ReadError {
 /// Reads a maze file, its format taken from the extension (else sniffed).
 pub fn read(path: &Path) -> Result<MazeFile, ReadError> {
     let file = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|source| ReadError::Io {
+    let bytes = std::fs::read(path).map_err(|cause| ReadError::Io {
         file: file.clone(),
-        source,
+        cause,
     })?;
     let text = String::from_utf8_lossy(&bytes);
     let format = Format::from_path(path).unwrap_or_else(|| sniff(&text));

@@ -7,12 +7,12 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, thiserror::Error)]
 pub enum RonError {
     /// The file could not be read.
-    #[error("{}: {source}", file.display())]
+    #[error("{}: {cause}", file.display())]
     Io {
         /// The file.
         file: PathBuf,
-        /// Why.
-        source: std::io::Error,
+        /// Why (shown in the message, not chained: said once).
+        cause: std::io::Error,
     },
     /// The text is not the expected RON.
     #[error("{}:{line}:{column}: {message}", file.display())]
@@ -64,9 +64,9 @@ impl RonError {
 
 /// The text of a file.
 pub fn read_text(path: &Path) -> Result<String, RonError> {
-    std::fs::read_to_string(path).map_err(|source| RonError::Io {
+    std::fs::read_to_string(path).map_err(|cause| RonError::Io {
         file: path.to_path_buf(),
-        source,
+        cause,
     })
 }
 
