@@ -197,7 +197,18 @@ pub fn centre(width: usize, height: usize) -> CellSet {
     set
 }
 
-fn parse_grid(text: &str, file: &str, format: Format) -> Result<MazeFile, ParseError> {
+/// The rows of a drawing (the blank lines around it dropped), where they
+/// start in the file, and the maze size they draw.
+struct Drawing<'t> {
+    lines: Vec<&'t str>,
+    first: usize,
+    width: usize,
+    height: usize,
+}
+
+/// The drawing in `text`, its size checked: 4 × width + 1 columns,
+/// 2 × height + 1 rows, ASCII only, at most [`MAX_SIDE`] a side.
+fn drawing<'t>(text: &'t str, file: &str) -> Result<Drawing<'t>, ParseError> {
     let lines: Vec<&str> = text.lines().collect();
     let last = lines
         .iter()
@@ -249,158 +260,214 @@ fn parse_grid(text: &str, file: &str, format: Format) -> Result<MazeFile, ParseE
             format!("a maze of at most {MAX_SIDE} × {MAX_SIDE} cells, found {width} × {height}"),
         ));
     }
-    let post = match format {
-        Format::Mazefiles => "a post 'o'",
-        _ => "a post '+'",
+    Ok(Drawing {
+        lines: lines.to_vec(),
+        first,
+        width,
+        height,
+    })
+}
+
+/// A drawing read row by row into a maze.
+struct GridReader<'f> {
+    file: &'f str,
+    format: Format,
+    width: usize,
+    height: usize,
+    maze: Maze,
+    start: Option<Cell>,
+    goals: CellSet,
+    /// Where each 'G' is: a goal may not be the start cell.
+    marks: Vec<(Cell, usize, usize)>,
+    enclosed: bool,
+}
+
+fn parse_grid(text: &str, file: &str, format: Format) -> Result<MazeFile, ParseError> {
+    let d = drawing(text, file)?;
+    let mut r = GridReader {
+        file,
+        format,
+        width: d.width,
+        height: d.height,
+        maze: Maze::new(d.width, d.height).expect("size checked above"),
+        start: None,
+        goals: CellSet::new(),
+        marks: Vec::new(),
+        enclosed: true,
     };
-    let mut maze = Maze::new(width, height).expect("size checked above");
-    let mut start = None;
-    let mut goals = CellSet::new();
-    // Where each 'G' is: a goal may not be the start cell.
-    let mut marks = Vec::new();
-    let mut enclosed = true;
-    let vertical = |c: char, line: usize, col: usize| -> Result<Side, ParseError> {
-        match (format, c) {
+    for (i, raw) in d.lines.iter().enumerate() {
+        let line = d.first + i + 1;
+        let chars = r.row(raw, line)?;
+        // Row i from the top: even rows are posts, odd rows cells.
+        if i % 2 == 0 {
+            // The wall row with cell row `height − i/2` to the north of it.
+            r.post_row(line, d.height - i / 2, &chars)?;
+        } else {
+            r.cell_row(line, d.height - 1 - i / 2, &chars)?;
+        }
+    }
+    r.finish()
+}
+
+impl GridReader<'_> {
+    /// The characters of row `raw` (file line `line`), padded with spaces
+    /// to the maze's width.
+    fn row(&self, raw: &str, line: usize) -> Result<Vec<char>, ParseError> {
+        let row = raw.trim_end();
+        let expect_len = 4 * self.width + 1;
+        if row.len() > expect_len {
+            return Err(err(
+                self.file,
+                line,
+                expect_len + 1,
+                "the end of the line (the maze is narrower)",
+            ));
+        }
+        Ok(row
+            .chars()
+            .chain(std::iter::repeat(' '))
+            .take(expect_len)
+            .collect())
+    }
+
+    /// A row of posts and horizontal walls: the south sides of cell row
+    /// `y_above` (none at the outer edges).
+    fn post_row(&mut self, line: usize, y_above: usize, chars: &[char]) -> Result<(), ParseError> {
+        let format = self.format;
+        for x in 0..=self.width {
+            let c = chars[4 * x];
+            let ok = match format {
+                Format::Map => c != ' ',
+                Format::Mazefiles => c == 'o',
+                _ => c == '+' || c == 'o',
+            };
+            if !ok {
+                let post = match format {
+                    Format::Mazefiles => "a post 'o'",
+                    _ => "a post '+'",
+                };
+                return Err(err(self.file, line, 4 * x + 1, post));
+            }
+        }
+        for x in 0..self.width {
+            let seg = &chars[4 * x + 1..4 * x + 4];
+            let side = match (format, seg) {
+                (Format::Map, s) => {
+                    if s.iter().all(|&c| c == ' ') {
+                        Side::Open
+                    } else {
+                        Side::Wall
+                    }
+                }
+                (_, ['-', '-', '-']) => Side::Wall,
+                (_, [' ', ' ', ' ']) => Side::Open,
+                (Format::Kerikun, [' ', '.', ' ']) => Side::Unknown,
+                _ => {
+                    let bad = seg.iter().position(|&c| c != ' ' && c != '-').unwrap_or(0);
+                    let expected = match format {
+                        Format::Kerikun => {
+                            "a horizontal wall '---', an opening '   ' or an unknown wall ' . '"
+                        }
+                        _ => "a horizontal wall '---' or an opening '   '",
+                    };
+                    return Err(err(self.file, line, 4 * x + 2 + bad, expected));
+                }
+            };
+            if y_above == 0 || y_above == self.height {
+                self.enclosed &= side == Side::Wall;
+            } else {
+                apply(
+                    &mut self.maze,
+                    Cell::new(x as u8, y_above as u8),
+                    Dir::South,
+                    side,
+                );
+            }
+        }
+        Ok(())
+    }
+
+    /// A row of cells: vertical walls and the marks `S` and `G` of cell
+    /// row `y`.
+    fn cell_row(&mut self, line: usize, y: usize, chars: &[char]) -> Result<(), ParseError> {
+        for x in 0..=self.width {
+            let side = self.vertical(chars[4 * x], line, 4 * x + 1)?;
+            if x == 0 || x == self.width {
+                self.enclosed &= side == Side::Wall;
+            } else {
+                apply(&mut self.maze, Cell::new(x as u8, y as u8), Dir::West, side);
+            }
+        }
+        for x in 0..self.width {
+            let cell = Cell::new(x as u8, y as u8);
+            match chars[4 * x + 2] {
+                'S' if self.start.replace(cell).is_some() => {
+                    return Err(err(
+                        self.file,
+                        line,
+                        4 * x + 3,
+                        "one start cell 'S' (found a second)",
+                    ));
+                }
+                'G' => {
+                    self.goals.insert(cell);
+                    self.marks.push((cell, line, 4 * x + 3));
+                }
+                _ => {}
+            }
+        }
+        Ok(())
+    }
+
+    /// A vertical wall's character `c` at `line`, `col`.
+    fn vertical(&self, c: char, line: usize, col: usize) -> Result<Side, ParseError> {
+        match (self.format, c) {
             (_, ' ') => Ok(Side::Open),
             (Format::Kerikun, '.') => Ok(Side::Unknown),
             (Format::Map, _) | (_, '|') => Ok(Side::Wall),
             (Format::Kerikun, _) => Err(err(
-                file,
+                self.file,
                 line,
                 col,
                 "a vertical wall '|', an opening ' ' or an unknown wall '.'",
             )),
             _ => Err(err(
-                file,
+                self.file,
                 line,
                 col,
                 "a vertical wall '|' or an opening ' '",
             )),
         }
-    };
-    for (i, raw) in lines.iter().enumerate() {
-        let line = raw.trim_end();
-        let expect_len = 4 * width + 1;
-        if line.len() > expect_len {
+    }
+
+    /// The maze read: start (0, 0) unless marked, goals the centre unless
+    /// marked, and never the start.
+    fn finish(self) -> Result<MazeFile, ParseError> {
+        let start = self.start.unwrap_or(Cell::new(0, 0));
+        if let Some(&(c, line, column)) = self.marks.iter().find(|m| m.0 == start) {
             return Err(err(
-                file,
-                line_no(i),
-                expect_len + 1,
-                "the end of the line (the maze is narrower)",
+                self.file,
+                line,
+                column,
+                format!(
+                    "a goal 'G' elsewhere than the start cell ({}, {})",
+                    c.x, c.y
+                ),
             ));
         }
-        let chars: Vec<char> = line
-            .chars()
-            .chain(std::iter::repeat(' '))
-            .take(expect_len)
-            .collect();
-        // Row i from the top: even rows are posts, odd rows cells.
-        if i % 2 == 0 {
-            // The wall row above cell row y (y = height − i/2, north sides).
-            let y_above = height - i / 2; // cells with this row as south side
-            for x in 0..=width {
-                let c = chars[4 * x];
-                let ok = match format {
-                    Format::Map => c != ' ',
-                    Format::Mazefiles => c == 'o',
-                    _ => c == '+' || c == 'o',
-                };
-                if !ok {
-                    return Err(err(file, line_no(i), 4 * x + 1, post));
-                }
-            }
-            for x in 0..width {
-                let seg = &chars[4 * x + 1..4 * x + 4];
-                let side = match (format, seg) {
-                    (Format::Map, s) => {
-                        if s.iter().all(|&c| c == ' ') {
-                            Side::Open
-                        } else {
-                            Side::Wall
-                        }
-                    }
-                    (_, ['-', '-', '-']) => Side::Wall,
-                    (_, [' ', ' ', ' ']) => Side::Open,
-                    (Format::Kerikun, [' ', '.', ' ']) => Side::Unknown,
-                    _ => {
-                        let bad = seg.iter().position(|&c| c != ' ' && c != '-').unwrap_or(0);
-                        let expected = match format {
-                            Format::Kerikun => {
-                                "a horizontal wall '---', an opening '   ' or an unknown wall ' . '"
-                            }
-                            _ => "a horizontal wall '---' or an opening '   '",
-                        };
-                        return Err(err(file, line_no(i), 4 * x + 2 + bad, expected));
-                    }
-                };
-                let boundary = y_above == 0 || y_above == height;
-                if boundary {
-                    if side != Side::Wall {
-                        enclosed = false;
-                    }
-                } else {
-                    apply(
-                        &mut maze,
-                        Cell::new(x as u8, y_above as u8),
-                        Dir::South,
-                        side,
-                    );
-                }
-            }
+        let goals = if self.goals.is_empty() {
+            default_goals(self.file, self.width, self.height, start)?
         } else {
-            let y = height - 1 - i / 2;
-            for x in 0..=width {
-                let side = vertical(chars[4 * x], line_no(i), 4 * x + 1)?;
-                if x == 0 || x == width {
-                    if side != Side::Wall {
-                        enclosed = false;
-                    }
-                } else {
-                    apply(&mut maze, Cell::new(x as u8, y as u8), Dir::West, side);
-                }
-            }
-            for x in 0..width {
-                let cell = Cell::new(x as u8, y as u8);
-                match chars[4 * x + 2] {
-                    'S' if start.replace(cell).is_some() => {
-                        return Err(err(
-                            file,
-                            line_no(i),
-                            4 * x + 3,
-                            "one start cell 'S' (found a second)",
-                        ));
-                    }
-                    'G' => {
-                        goals.insert(cell);
-                        marks.push((cell, line_no(i), 4 * x + 3));
-                    }
-                    _ => {}
-                }
-            }
-        }
+            self.goals
+        };
+        Ok(MazeFile {
+            name: self.file.to_string(),
+            maze: self.maze,
+            start,
+            goals,
+            enclosed: self.enclosed,
+        })
     }
-    let start = start.unwrap_or(Cell::new(0, 0));
-    if let Some(&(c, line, column)) = marks.iter().find(|m| m.0 == start) {
-        return Err(err(
-            file,
-            line,
-            column,
-            format!(
-                "a goal 'G' elsewhere than the start cell ({}, {})",
-                c.x, c.y
-            ),
-        ));
-    }
-    if goals.is_empty() {
-        goals = default_goals(file, width, height, start)?;
-    }
-    Ok(MazeFile {
-        name: file.to_string(),
-        maze,
-        start,
-        goals,
-        enclosed,
-    })
 }
 
 /// The goal when a file marks none: the centre cells, less the start.
@@ -437,41 +504,55 @@ fn apply(maze: &mut Maze, cell: Cell, dir: Dir, side: Side) {
     }
 }
 
+/// One line of an mms `.num` file (`line_no` from 1): `X Y N E S W`.
+fn num_line(line: &str, line_no: usize, file: &str) -> Result<[usize; 6], ParseError> {
+    let mut fields = [0usize; 6];
+    let mut count = 0;
+    let mut col = 1;
+    for word in line.split_whitespace() {
+        let at = line[col - 1..].find(word).map_or(col, |p| col + p);
+        if count == 6 {
+            return Err(err(
+                file,
+                line_no,
+                at,
+                "6 numbers `X Y N E S W` (found more)",
+            ));
+        }
+        fields[count] = word
+            .parse()
+            .map_err(|_| err(file, line_no, at, format!("a whole number, found '{word}'")))?;
+        if count >= 2 && fields[count] > 1 {
+            return Err(err(file, line_no, at, "a wall flag 0 or 1"));
+        }
+        count += 1;
+        col = at + word.len();
+    }
+    if count < 6 {
+        return Err(err(
+            file,
+            line_no,
+            line.len() + 1,
+            format!("6 numbers `X Y N E S W`, found {count}"),
+        ));
+    }
+    if fields[0] >= MAX_SIDE || fields[1] >= MAX_SIDE {
+        return Err(err(
+            file,
+            line_no,
+            1,
+            format!("coordinates below {MAX_SIDE}"),
+        ));
+    }
+    Ok(fields)
+}
+
 fn parse_num(text: &str, file: &str) -> Result<MazeFile, ParseError> {
     let mut rows = Vec::new();
     for (i, line) in text.lines().enumerate() {
-        if line.trim().is_empty() {
-            continue;
+        if !line.trim().is_empty() {
+            rows.push((i + 1, num_line(line, i + 1, file)?));
         }
-        let mut fields = [0usize; 6];
-        let mut count = 0;
-        let mut col = 1;
-        for word in line.split_whitespace() {
-            let at = line[col - 1..].find(word).map_or(col, |p| col + p);
-            if count == 6 {
-                return Err(err(file, i + 1, at, "6 numbers `X Y N E S W` (found more)"));
-            }
-            fields[count] = word
-                .parse()
-                .map_err(|_| err(file, i + 1, at, format!("a whole number, found '{word}'")))?;
-            if count >= 2 && fields[count] > 1 {
-                return Err(err(file, i + 1, at, "a wall flag 0 or 1"));
-            }
-            count += 1;
-            col = at + word.len();
-        }
-        if count < 6 {
-            return Err(err(
-                file,
-                i + 1,
-                line.len() + 1,
-                format!("6 numbers `X Y N E S W`, found {count}"),
-            ));
-        }
-        if fields[0] >= MAX_SIDE || fields[1] >= MAX_SIDE {
-            return Err(err(file, i + 1, 1, format!("coordinates below {MAX_SIDE}")));
-        }
-        rows.push((i + 1, fields));
     }
     if rows.is_empty() {
         return Err(err(file, 1, 1, "lines `X Y N E S W` (the file is empty)"));

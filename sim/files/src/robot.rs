@@ -232,6 +232,14 @@ impl Robot {
 
     /// The first field that breaks a rule, with what was expected.
     fn check(&self) -> Result<(), (&'static str, String)> {
+        self.check_numbers()?;
+        self.check_body()?;
+        self.check_sensors()?;
+        self.check_firmware()
+    }
+
+    /// Physical quantities: positive, or zero or more.
+    fn check_numbers(&self) -> Result<(), (&'static str, String)> {
         let positive = |name: &'static str, v: f64| {
             if v.is_finite() && v > 0.0 {
                 Ok(())
@@ -260,7 +268,11 @@ impl Robot {
         at_least_zero("skid_mu", self.skid_mu)?;
         at_least_zero("tyre_damping_n_s_m", self.tyre_damping_n_s_m)?;
         at_least_zero("damping_mn_m_s", self.motor.damping_mn_m_s)?;
-        at_least_zero("com_ahead_mm", self.com_ahead_mm.abs())?;
+        at_least_zero("com_ahead_mm", self.com_ahead_mm.abs())
+    }
+
+    /// The body: its load share and skids, outline, motor curve, clocks.
+    fn check_body(&self) -> Result<(), (&'static str, String)> {
         if !(self.wheel_load_share > 0.0 && self.wheel_load_share <= 1.0) {
             return Err(("wheel_load_share", "a share in (0, 1]".into()));
         }
@@ -289,6 +301,11 @@ impl Robot {
         if self.ir.period_us == 0 {
             return Err(("period_us", "a sample period above 0 µs".into()));
         }
+        Ok(())
+    }
+
+    /// The five IR sensors' thresholds and ranges.
+    fn check_sensors(&self) -> Result<(), (&'static str, String)> {
         let bits = [2usize, 1, 3, 1, 2];
         if self.ir.sensors.len() != 5 {
             return Err(("sensors", "five sensors, U1 to U5".into()));
@@ -312,6 +329,12 @@ impl Robot {
                 ));
             }
         }
+        Ok(())
+    }
+
+    /// The firmware's speeds, turn geometry and accelerations (inside the
+    /// grip margin).
+    fn check_firmware(&self) -> Result<(), (&'static str, String)> {
         let f = &self.firmware;
         if [
             f.search_accel,

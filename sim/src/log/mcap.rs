@@ -292,6 +292,45 @@ impl McapLog {
         ];
         Ok(())
     }
+
+    /// The IR rays of a frame, coloured by level, their hit points, and
+    /// the codes by sensor name, as one scene update.
+    fn write_ir(&mut self, f: &Frame) {
+        let t = f.t_s;
+        let mut ir = entity(t, "maze", "ir");
+        for (k, reading) in f.ir.iter().enumerate() {
+            let (x0, y0) = reading.from;
+            let reach = reading.hit.unwrap_or(reading.range);
+            let (s, c) = reading.angle.sin_cos();
+            let end = (x0 + c * reach, y0 + s * reach);
+            let (r, g, b) = level_rgb(reading.code);
+            ir.lines
+                .push(line_list(&[[reading.from, end]], 0.001, rgba(r, g, b, 1.0)));
+            if reading.hit.is_some() {
+                ir.spheres.push(fg::SpherePrimitive {
+                    pose: at(end.0, end.1),
+                    size: v3(0.006, 0.006, 0.006),
+                    color: rgba(r, g, b, 1.0),
+                });
+            }
+            ir.metadata.push(fg::KeyValuePair {
+                key: self
+                    .sensors
+                    .get(k)
+                    .cloned()
+                    .unwrap_or_else(|| format!("U{}", k + 1)),
+                value: reading.code.to_string(),
+            });
+        }
+        self.write(
+            Topic::Ir,
+            t,
+            &fg::SceneUpdate {
+                entities: vec![ir],
+                ..Default::default()
+            },
+        );
+    }
 }
 
 impl Recorder for McapLog {
@@ -399,39 +438,7 @@ impl Recorder for McapLog {
                 forward_mu_g: f.forward_mu_g,
             },
         );
-        let mut ir = entity(t, "maze", "ir");
-        for (k, reading) in f.ir.iter().enumerate() {
-            let (x0, y0) = reading.from;
-            let reach = reading.hit.unwrap_or(reading.range);
-            let (s, c) = reading.angle.sin_cos();
-            let end = (x0 + c * reach, y0 + s * reach);
-            let (r, g, b) = level_rgb(reading.code);
-            ir.lines
-                .push(line_list(&[[reading.from, end]], 0.001, rgba(r, g, b, 1.0)));
-            if reading.hit.is_some() {
-                ir.spheres.push(fg::SpherePrimitive {
-                    pose: at(end.0, end.1),
-                    size: v3(0.006, 0.006, 0.006),
-                    color: rgba(r, g, b, 1.0),
-                });
-            }
-            ir.metadata.push(fg::KeyValuePair {
-                key: self
-                    .sensors
-                    .get(k)
-                    .cloned()
-                    .unwrap_or_else(|| format!("U{}", k + 1)),
-                value: reading.code.to_string(),
-            });
-        }
-        self.write(
-            Topic::Ir,
-            t,
-            &fg::SceneUpdate {
-                entities: vec![ir],
-                ..Default::default()
-            },
-        );
+        self.write_ir(f);
     }
 
     fn walls(&mut self, t_s: f64, maze: &Maze) {

@@ -156,11 +156,18 @@ impl RerunLog {
             return;
         }
         let times: Vec<f64> = frames.iter().map(|f| f.t_s).collect();
-        let n = frames.len();
+        self.send_mouse(&frames, &times);
+        self.send_path(&frames);
+        self.send_ir(&frames, &times);
+        self.send_plots(&frames, &times);
+    }
 
-        // The mouse: its outline (closed) and a heading line from the axle.
+    /// The mouse: its outline (closed) and a heading line from the axle,
+    /// and the believed position.
+    fn send_mouse(&mut self, frames: &[Frame], times: &[f64]) {
+        let n = frames.len();
         let mut strips = Vec::with_capacity(2 * n);
-        for f in &frames {
+        for f in frames {
             let mut outline: Vec<_> = self.outline.iter().map(|&b| pt(f.pose.apply(b))).collect();
             outline.extend(outline.first().copied());
             strips.push(outline);
@@ -170,16 +177,19 @@ impl RerunLog {
             ]);
         }
         let mouse = rerun::LineStrips2D::new(strips).columns(std::iter::repeat_n(2, n));
-        self.send("maze/mouse", &times, mouse.map(Iterator::collect));
+        self.send("maze/mouse", times, mouse.map(Iterator::collect));
 
         let believed =
             rerun::Points2D::new(frames.iter().map(|f| pt((f.believed.x, f.believed.y))))
                 .columns(std::iter::repeat_n(1, n));
-        self.send("maze/believed", &times, believed.map(Iterator::collect));
+        self.send("maze/believed", times, believed.map(Iterator::collect));
+    }
 
-        // The path: each tenth frame, the strip of this second so far
-        // (from where the last second's ended), one entity per second so
-        // that earlier seconds stay drawn.
+    /// The path: each tenth frame, the strip of this second so far (from
+    /// where the last second's ended), one entity per second so that
+    /// earlier seconds stay drawn.
+    fn send_path(&mut self, frames: &[Frame]) {
+        let n = frames.len();
         let mut path: Vec<(f32, f32)> = self.path_end.into_iter().collect();
         let (mut path_times, mut path_rows) = (Vec::new(), Vec::new());
         for (i, f) in frames.iter().enumerate() {
@@ -200,12 +210,15 @@ impl RerunLog {
         self.keep(r);
         let strips = rerun::LineStrips2D::new(path_rows).columns(std::iter::repeat_n(1, rows));
         self.send(entity, &path_times, strips.map(Iterator::collect));
+    }
 
-        // The IR rays, coloured by level, and the hit points labelled.
+    /// The IR rays, coloured by level, and the hit points labelled.
+    fn send_ir(&mut self, frames: &[Frame], times: &[f64]) {
+        let n = frames.len();
         let (mut rays, mut colours) = (Vec::with_capacity(5 * n), Vec::with_capacity(5 * n));
         let (mut hits, mut hit_colours, mut labels, mut per_frame) =
             (Vec::new(), Vec::new(), Vec::new(), Vec::with_capacity(n));
-        for f in &frames {
+        for f in frames {
             let mut count = 0;
             for (k, r) in f.ir.iter().enumerate() {
                 let (s, c) = r.angle.sin_cos();
@@ -229,13 +242,17 @@ impl RerunLog {
         let rays = rerun::LineStrips2D::new(rays)
             .with_colors(colours)
             .columns(std::iter::repeat_n(5, n));
-        self.send("maze/ir", &times, rays.map(Iterator::collect));
+        self.send("maze/ir", times, rays.map(Iterator::collect));
         let hits = rerun::Points2D::new(hits)
             .with_colors(hit_colours)
             .with_labels(labels)
             .columns(per_frame);
-        self.send("maze/ir/hits", &times, hits.map(Iterator::collect));
+        self.send("maze/ir/hits", times, hits.map(Iterator::collect));
+    }
 
+    /// The time series: wheel speeds, step rates, slip, acceleration.
+    fn send_plots(&mut self, frames: &[Frame], times: &[f64]) {
+        let n = frames.len();
         for (entity, value) in [
             (
                 "plots/wheel_speed",
@@ -252,7 +269,7 @@ impl RerunLog {
         ] {
             let scalars = rerun::Scalars::new(frames.iter().flat_map(value))
                 .columns(std::iter::repeat_n(2, n));
-            self.send(entity, &times, scalars.map(Iterator::collect));
+            self.send(entity, times, scalars.map(Iterator::collect));
         }
     }
 }

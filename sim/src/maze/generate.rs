@@ -19,14 +19,40 @@ pub fn generate(width: usize, height: usize, seed: u64, loops: usize) -> Result<
         ));
     }
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let goals = centre(width, height);
+    let start = Cell::new(0, 0);
+    let mut maze = walled(width, height, &goals)?;
+    carve(&mut maze, &mut rng, &goals, start);
+    // One entrance to the goal area.
+    let mut doors: Vec<(Cell, Dir)> = goals
+        .iter()
+        .flat_map(|g| Dir::ALL.map(move |d| (g, d)))
+        .filter(|&(g, d)| {
+            maze.neighbour(g, d)
+                .is_some_and(|n| !goals.contains(n) && n != start)
+        })
+        .collect();
+    doors.sort();
+    let (g, d) = doors[rng.random_range(0..doors.len())];
+    maze.set_wall(g, d, false);
+    open_loops(&mut maze, &mut rng, &goals, start, loops);
+    Ok(MazeFile {
+        name: format!("generated-{width}x{height}-seed{seed}"),
+        maze,
+        start,
+        goals,
+        enclosed: true,
+    })
+}
+
+/// Every wall up, but inside the goal area.
+fn walled(width: usize, height: usize, goals: &CellSet) -> Result<Maze, String> {
     let mut maze = Maze::new(width, height).map_err(|e| format!("{e:?}"))?;
     for c in maze.cells().collect::<Vec<_>>() {
         for d in Dir::ALL {
             maze.set_wall(c, d, true);
         }
     }
-    let goals = centre(width, height);
-    let start = Cell::new(0, 0);
     for g in goals.iter() {
         for d in Dir::ALL {
             if maze.neighbour(g, d).is_some_and(|n| goals.contains(n)) {
@@ -34,9 +60,13 @@ pub fn generate(width: usize, height: usize, seed: u64, loops: usize) -> Result<
             }
         }
     }
-    // Depth-first carving over the cells outside the goal area; the start
-    // joins the tree by its north side only, so it keeps three walls.
-    let mut visited = goals;
+    Ok(maze)
+}
+
+/// Depth-first carving over the cells outside the goal area; the start
+/// joins the tree by its north side only, so it keeps three walls.
+fn carve(maze: &mut Maze, rng: &mut ChaCha8Rng, goals: &CellSet, start: Cell) {
+    let mut visited = *goals;
     visited.insert(start);
     let first = Cell::new(0, 1);
     maze.set_wall(start, Dir::North, false);
@@ -54,26 +84,20 @@ pub fn generate(width: usize, height: usize, seed: u64, loops: usize) -> Result<
             stack.pop();
             continue;
         }
-        options.shuffle(&mut rng);
+        options.shuffle(rng);
         let d = options[0];
         let next = maze.neighbour(cell, d).expect("filtered above");
         maze.set_wall(cell, d, false);
         visited.insert(next);
         stack.push(next);
     }
-    // One entrance to the goal area.
-    let mut doors: Vec<(Cell, Dir)> = goals
-        .iter()
-        .flat_map(|g| Dir::ALL.map(move |d| (g, d)))
-        .filter(|&(g, d)| {
-            maze.neighbour(g, d)
-                .is_some_and(|n| !goals.contains(n) && n != start)
-        })
-        .collect();
-    doors.sort();
-    let (g, d) = doors[rng.random_range(0..doors.len())];
-    maze.set_wall(g, d, false);
-    // Loops: open interior walls whose two end posts keep another wall.
+}
+
+/// Opens `loops` interior walls whose two end posts keep another wall
+/// (so that every post still touches a wall), away from the goal area and
+/// the start.
+fn open_loops(maze: &mut Maze, rng: &mut ChaCha8Rng, goals: &CellSet, start: Cell, loops: usize) {
+    let (width, height) = (maze.width(), maze.height());
     let mut opened = 0;
     let mut tries = 0;
     while opened < loops && tries < loops * 100 {
@@ -95,19 +119,12 @@ pub fn generate(width: usize, height: usize, seed: u64, loops: usize) -> Result<
             continue;
         }
         maze.set_wall(cell, d, false);
-        if ends_keep_a_wall(&maze, cell, d, &goals) {
+        if ends_keep_a_wall(maze, cell, d, goals) {
             opened += 1;
         } else {
             maze.set_wall(cell, d, true);
         }
     }
-    Ok(MazeFile {
-        name: format!("generated-{width}x{height}-seed{seed}"),
-        maze,
-        start,
-        goals,
-        enclosed: true,
-    })
 }
 
 /// Whether both posts at the ends of the side `d` of `cell` still touch a
