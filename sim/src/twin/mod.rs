@@ -246,8 +246,7 @@ impl Twin<'_, '_> {
     }
 
     /// The judge's and the handler's part of a step at `t`, the mouse at
-    /// `p`. False when the step ends early: a decision left nothing to
-    /// compare yet, or the handler touched the mouse.
+    /// `p`. False when the handler touched the mouse (the step ends there).
     fn judge_step(&mut self, t: f64, p: Pose, slip: f64, lateral: f64) -> bool {
         let state = self.fw.state();
         // What makes the handler touch the mouse, or else ends the
@@ -258,12 +257,8 @@ impl Twin<'_, '_> {
             trouble = Some(stall);
         }
         let file = &self.loaded.maze;
-        if !self
-            .watch
-            .decisions(&self.fw, p, t, file, &mut self.report, &mut self.events)
-        {
-            return false;
-        }
+        self.watch
+            .decisions(&self.fw, p, t, file, &mut self.report, &mut self.events);
         self.watch.state_changes(&self.fw, &mut self.report);
         let cell = p.cell();
         if self.judge.changed_cell(cell) {

@@ -69,8 +69,8 @@ impl Watch {
     /// At a decision in the search or a fast run (the believed cell has
     /// changed): the mouse, at `p`, should be entering the cell the brain
     /// believed in one decision ago (two in a fast run, which plans a move
-    /// ahead). Returns false when a state's first decisions leave no such
-    /// cell yet: the step's remaining checks then wait for the next step.
+    /// ahead); a state's first decisions leave no such cell yet.
+    /// A change of state starts afresh from the firmware's belief then.
     pub fn decisions(
         &mut self,
         fw: &Firmware,
@@ -79,15 +79,20 @@ impl Watch {
         file: &MazeFile,
         report: &mut TwinReport,
         events: &mut Events,
-    ) -> bool {
+    ) {
         let now_believed = (fw.brain().position(), fw.brain().heading());
         if fw.state() != self.last_state {
+            // A new state starts from what the firmware believes now: a
+            // fast run has planned its first two moves at once, so the
+            // cell before them is never one being entered.
             self.history.clear();
+            self.believed = now_believed;
+            return;
         }
         if !matches!(fw.state(), RunState::Search | RunState::FastRun)
             || now_believed == self.believed
         {
-            return true;
+            return;
         }
         self.history.push_back(self.believed);
         self.believed = now_believed;
@@ -102,7 +107,7 @@ impl Watch {
             self.history.pop_front();
         }
         let Some((cell, heading)) = entering else {
-            return false;
+            return;
         };
         let edge = cell_pose(cell, heading).apply((-CELL_M / 2.0, 0.0));
         let off = ((p.x - edge.0).powi(2) + (p.y - edge.1).powi(2)).sqrt();
@@ -115,7 +120,6 @@ impl Watch {
             report.mislocalised_s.get_or_insert(t);
             events.push(t, Event::Mislocalised(off * 1000.0));
         }
-        true
     }
 
     /// The fast-run plan against the cells driven, at changes of the run
