@@ -11,7 +11,7 @@ fn every_algorithm_solves_every_solvable_classic_maze_and_optimal_is_proven_and_
         return;
     };
     assert!(mazes.len() >= 400, "{} mazes", mazes.len());
-    let reports: Vec<_> = compare::run_all(&mazes, &Strategy::ALL, || {})
+    let reports: Vec<_> = compare::run_strategies(&mazes, &Strategy::ALL, || {})
         .into_iter()
         .map(|r| r.unwrap())
         .collect();
@@ -83,7 +83,7 @@ fn half_size_mazes_run_on_the_same_code_path() {
         return;
     };
     assert!(mazes.iter().any(|m| m.maze.width() == 32));
-    for r in compare::run_all(&mazes, &[Strategy::Optimal], || {}) {
+    for r in compare::run_strategies(&mazes, &[Strategy::Optimal], || {}) {
         let r = r.unwrap();
         match r.true_shortest {
             Some(_) => assert!(r.is_shortest, "{}", r.maze),

@@ -44,7 +44,7 @@ impl Compare {
         };
         let (mazes, mut failed) = read_mazes(&self.paths)?;
         let bar = progress(mazes.len() * algorithms.len());
-        let results = compare::run_all(&mazes, &algorithms, || bar.inc(1));
+        let results = compare::run_strategies(&mazes, &algorithms, || bar.inc(1));
         bar.finish_and_clear();
         let mut reports = Vec::new();
         for r in results {

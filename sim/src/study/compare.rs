@@ -9,7 +9,7 @@ use crate::mazefile::MazeFile;
 
 /// Runs every strategy on every maze with the built-in robot and scene's
 /// settings, in parallel; `tick` is called once per finished run.
-pub fn run_all(
+pub fn run_strategies(
     mazes: &[MazeFile],
     strategies: &[Strategy],
     tick: impl Fn() + Sync,
