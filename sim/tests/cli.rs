@@ -190,6 +190,24 @@ fn run_on_the_default_scene_reports_both_runs_and_exits_zero() {
     assert!(out.lines().any(|l| l.starts_with("search ")), "{out}");
     assert!(out.lines().any(|l| l.starts_with("fast ")), "{out}");
     assert!(out.contains("result: ok"), "{out}");
+    // --turns adds the turn table: as many rows as it says, a row a turn.
+    let o = mousetwin(&["run", scene, "--headless", "--turns"]);
+    let out = stdout(&o);
+    let said: usize = out
+        .lines()
+        .find_map(|l| l.strip_prefix("turns: "))
+        .and_then(|l| l.split(' ').next())
+        .and_then(|n| n.parse().ok())
+        .expect("a turns line");
+    let rows = out
+        .lines()
+        .filter(|l| l.starts_with("search ") || l.starts_with("fast "))
+        .filter(|l| l.contains("left") || l.contains("right") || l.contains("about"))
+        .count();
+    assert!(said > 0 && rows == said, "{out}");
+    let o = mousetwin(&["run", scene, "--headless", "--turns", "--json"]);
+    let json: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(json["turns"].as_array().map(Vec::len), Some(said));
 }
 
 #[test]

@@ -163,3 +163,62 @@ fn a_half_size_maze_is_driven_at_the_robots_classic_pitch() {
         .fold(0.0, f64::max);
     assert!(far > 16.0 * 0.18, "the mouse went {far:.2} m out");
 }
+
+/// Counts the `turn:` events a run logs.
+#[derive(Default)]
+struct TurnEvents(usize);
+
+impl mousetwin::log::record::Recorder for TurnEvents {
+    fn begin(&mut self, _: &mousetwin::log::record::RunInfo) {}
+    fn frame(&mut self, _: &mousetwin::log::record::Frame) {}
+    fn walls(&mut self, _: f64, _: &firmware_core::Maze) {}
+    fn steps(&mut self, _: f64, _: &firmware_core::Maze, _: &firmware_core::StepMap) {}
+    fn event(&mut self, _: f64, event: &mousetwin::log::record::Event) {
+        if let mousetwin::log::record::Event::Turn(_) = event {
+            self.0 += 1;
+        }
+    }
+    fn finish(&mut self) -> anyhow::Result<()> {
+        Ok(())
+    }
+}
+
+#[test]
+fn every_turn_of_the_default_run_is_measured_logged_and_clear_of_the_walls() {
+    let loaded = scene::builtin();
+    let mut events = TurnEvents::default();
+    let r = twin::run_with(
+        &loaded,
+        twin::Options {
+            turns: true,
+            recorders: vec![&mut events],
+            ..twin::Options::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(r.failure, None);
+    // The turns measured add up to the judge's count of 90° turns per run.
+    for run in &r.runs {
+        let quarters: u32 = r
+            .turns
+            .iter()
+            .filter(|t| t.run == run.kind)
+            .map(|t| if t.turn == "about" { 2 } else { 1 })
+            .sum();
+        assert_eq!(quarters, run.turns, "{} run", run.kind);
+    }
+    assert_eq!(events.0, r.turns.len(), "one `turn:` event a turn");
+    for t in &r.turns {
+        // A clean run touches nothing: room to the walls in every turn, and
+        // the mouse near its line at the cell's edges.
+        assert!(t.clearance_mm > 0.0 && t.clearance_mm < 90.0, "{t:?}");
+        assert!(t.entry_offset_mm.abs() < 20.0 && t.exit_offset_mm.abs() < 20.0, "{t:?}");
+        assert!(t.entry_heading_deg.abs() < 10.0 && t.exit_heading_deg.abs() < 10.0, "{t:?}");
+        assert!(t.peak_lateral_mu_g <= r.peak_lateral_mu_g + 1e-12);
+    }
+    // Measuring observes and never steers: the same run without it.
+    let plain = twin::run(&loaded).unwrap();
+    let mut measured = serde_json::to_value(&r).unwrap();
+    measured.as_object_mut().unwrap().remove("turns");
+    assert_eq!(serde_json::to_value(&plain).unwrap(), measured);
+}

@@ -4,7 +4,8 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
-use mousetwin::study::batch::{self, Shard};
+use mousetwin::study::batch::{self, Shard, WorstTurns};
+use mousetwin::twin::turns;
 
 use super::parallel::{line_writer, pool, run_all};
 use super::{load_scene, stop_on_ctrl_c};
@@ -33,6 +34,10 @@ pub struct Batch {
     /// Write the JSON lines to this file instead of standard output.
     #[arg(long, value_name = "FILE")]
     output: Option<PathBuf>,
+    /// Measure every turn (as `run --turns`): a summary in each line and
+    /// the worst turns of the batch, named by maze, run and time.
+    #[arg(long)]
+    turns: bool,
 }
 
 /// The exit status of a command that Ctrl-C cut short (128 + SIGINT).
@@ -54,7 +59,7 @@ impl Batch {
         let pool = pool(self.jobs)?;
         let stop = stop_on_ctrl_c()?;
         let done = run_all(&pool, &files, &out, stop, |path| {
-            batch::run_maze(&base, path, Some(stop))
+            batch::run_maze(&base, path, Some(stop), self.turns)
         });
         let s = batch::Summary::of(&done.lines);
         let threads = pool.current_num_threads();
@@ -81,6 +86,9 @@ impl Batch {
         if let (Some(a), Some(b)) = (s.mean_search_s, s.mean_fast_s) {
             eprintln!("clean mazes: mean search run {a:.2} s, mean fast run {b:.2} s");
         }
+        if let Some(w) = &s.worst_turns {
+            print_worst_turns(w);
+        }
         eprintln!(
             "{:.0} s simulated in {:.1} s wall time on {threads} threads ({:.0}× real time)",
             s.simulated_s,
@@ -94,5 +102,23 @@ impl Batch {
         } else {
             ExitCode::SUCCESS
         })
+    }
+}
+
+/// The batch's worst turns, three of each kind, on standard error.
+fn print_worst_turns(w: &WorstTurns) {
+    eprintln!("{} turns measured; the worst:", w.count);
+    let kinds = [
+        ("least clearance", &w.tightest),
+        ("widest exit", &w.widest_exit),
+        ("hardest", &w.hardest),
+    ];
+    for (kind, turns) in kinds {
+        for (maze, t) in turns {
+            let name = std::path::Path::new(maze)
+                .file_name()
+                .map_or(maze.clone(), |n| n.to_string_lossy().into_owned());
+            eprintln!("  {kind:<16} {name}: {}", turns::line(t));
+        }
     }
 }

@@ -5,6 +5,7 @@ use std::process::ExitCode;
 
 use anyhow::{Result, bail};
 use mousetwin::log::picture;
+use mousetwin::twin::turns::TurnReport;
 use mousetwin::twin::{self, TwinReport};
 
 use super::{LogArgs, Logs, load_scene, stop_on_ctrl_c};
@@ -28,6 +29,12 @@ pub struct Run {
     /// firmware believes it is (standard error).
     #[arg(long)]
     trace: bool,
+    /// Measure every turn of every run: offsets and heading errors at its
+    /// cell's edges, the smallest clearance to a wall, peak lateral
+    /// acceleration and slip (a table, `turns` in --json, `turn:` events
+    /// in the logs).
+    #[arg(long)]
+    turns: bool,
     #[command(flatten)]
     logs: LogArgs,
     /// Draw the maze, the walls the firmware knew at the end and the
@@ -58,6 +65,7 @@ impl Run {
                 trace: self.trace,
                 recorders,
                 stop,
+                turns: self.turns,
             },
         )?;
         logs.finish()?;
@@ -68,6 +76,9 @@ impl Run {
             println!("{}", serde_json::to_string_pretty(&r)?);
         } else {
             print_twin(&r);
+            if self.turns {
+                print_turns(&r.turns);
+            }
         }
         Ok(if r.ok() {
             ExitCode::SUCCESS
@@ -145,5 +156,43 @@ fn print_twin(r: &TwinReport) {
     match &r.failure {
         None => println!("result: ok"),
         Some(f) => println!("result: FAILED: {f}"),
+    }
+}
+
+/// The turn table: a row per turn of every run.
+fn print_turns(turns: &[TurnReport]) {
+    println!(
+        "turns: {} (offsets mm, + left, and heading errors ° at the cell's entry and exit edges)",
+        turns.len()
+    );
+    println!(
+        "{:<7} {:>8} {:>9} {:<6} {:>8} {:>7} {:>8} {:>7} {:>10} {:>7} {:>8}",
+        "run",
+        "t s",
+        "cell",
+        "turn",
+        "in mm",
+        "in °",
+        "out mm",
+        "out °",
+        "clear mm",
+        "lat/μg",
+        "slip m/s"
+    );
+    for t in turns {
+        println!(
+            "{:<7} {:>8.2} {:>9} {:<6} {:>+8.1} {:>+7.2} {:>+8.1} {:>+7.2} {:>10.1} {:>7.3} {:>8.4}",
+            t.run,
+            t.t_s,
+            format!("({}, {})", t.cell.0, t.cell.1),
+            t.turn,
+            t.entry_offset_mm,
+            t.entry_heading_deg,
+            t.exit_offset_mm,
+            t.exit_heading_deg,
+            t.clearance_mm,
+            t.peak_lateral_mu_g,
+            t.peak_slip_m_s
+        );
     }
 }

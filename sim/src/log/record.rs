@@ -114,6 +114,8 @@ pub enum Event {
     /// The handler's touch number n: the mouse is back at the start, and
     /// why it was picked up.
     Touch(u32, String),
+    /// A turn measured (`--turns`): its line of the turn table.
+    Turn(String),
     /// The competition ended; why, if it failed.
     End(Option<String>),
 }
@@ -146,6 +148,7 @@ impl Event {
                 format!("touch {n}: put back at the start after {why}"),
             ),
             Event::LostSteps(n) => (Level::Warning, format!("{n} steps lost")),
+            Event::Turn(line) => (Level::Info, format!("turn: {line}")),
             Event::End(None) => (Level::Info, "run end".into()),
             Event::End(Some(why)) => (Level::Error, format!("run end: {why}")),
         }

@@ -262,6 +262,21 @@ impl World {
             })
     }
 
+    /// The smallest distance from the chassis to a wall or post, m (zero
+    /// when touching); None on an open floor.
+    pub fn clearance(&self) -> Option<f64> {
+        let walls = &self.physics.colliders[self.walls?];
+        let chassis = &self.physics.colliders[self.chassis];
+        parry2d::query::distance(
+            chassis.position(),
+            chassis.shape(),
+            walls.position(),
+            walls.shape(),
+        )
+        .ok()
+        .map(|d| d.distance as f64)
+    }
+
     /// Distance (m) from `from` along the unit vector `dir` to the first wall or post
     /// within `range`: parry ray casts against the parts of the walls'
     /// collider (axis-aligned boxes). The maze is a grid, so the broad

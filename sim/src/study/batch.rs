@@ -13,6 +13,7 @@ use serde::Serialize;
 
 use crate::mazefile;
 use crate::scene::Loaded;
+use crate::twin::turns::{TurnReport, TurnSummary};
 use crate::twin::{self, Options, RunReport};
 
 /// One shard of a batch: the mazes whose index in the sorted list is
@@ -104,6 +105,9 @@ pub struct Line {
     pub peak_lateral_mu_g: f64,
     /// Simulated time, s.
     pub maze_time_s: f64,
+    /// The run's turns, summarised (`--turns`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub turns: Option<TurnSummary>,
 }
 
 fn run_line(r: &RunReport) -> RunLine {
@@ -134,25 +138,36 @@ pub fn failed(path: String, why: String) -> Line {
         peak_slip_m_s: 0.0,
         peak_lateral_mu_g: 0.0,
         maze_time_s: 0.0,
+        turns: None,
     }
 }
 
-/// Runs the scene on the maze at `path`; None when `stop` (Ctrl-C) ended
-/// the run early.
-pub fn run_maze(base: &Loaded, path: &Path, stop: Option<&AtomicBool>) -> Option<Line> {
+/// Runs the scene on the maze at `path`, measuring its turns if `turns`;
+/// None when `stop` (Ctrl-C) ended the run early.
+pub fn run_maze(
+    base: &Loaded,
+    path: &Path,
+    stop: Option<&AtomicBool>,
+    turns: bool,
+) -> Option<Line> {
     match mazefile::read(path) {
         Ok(file) => {
             let mut loaded = base.clone();
             loaded.maze = file;
-            run_loaded(&loaded, &path.display().to_string(), stop)
+            run_loaded(&loaded, &path.display().to_string(), stop, turns)
         }
         Err(e) => Some(failed(path.display().to_string(), e.to_string())),
     }
 }
 
-/// Runs a loaded scene (its maze read from `path`); None when `stop`
-/// ended the run early.
-pub fn run_loaded(loaded: &Loaded, path: &str, stop: Option<&AtomicBool>) -> Option<Line> {
+/// Runs a loaded scene (its maze read from `path`), measuring its turns if
+/// `turns`; None when `stop` ended the run early.
+pub fn run_loaded(
+    loaded: &Loaded,
+    path: &str,
+    stop: Option<&AtomicBool>,
+    turns: bool,
+) -> Option<Line> {
     let file = &loaded.maze;
     let mut line = Line {
         maze: file.name.clone(),
@@ -161,6 +176,7 @@ pub fn run_loaded(loaded: &Loaded, path: &str, stop: Option<&AtomicBool>) -> Opt
     };
     let options = Options {
         stop,
+        turns,
         ..Options::default()
     };
     match twin::run_with(loaded, options) {
@@ -182,6 +198,7 @@ pub fn run_loaded(loaded: &Loaded, path: &str, stop: Option<&AtomicBool>) -> Opt
             line.peak_slip_m_s = r.peak_slip_m_s;
             line.peak_lateral_mu_g = r.peak_lateral_mu_g;
             line.maze_time_s = r.maze_time_s;
+            line.turns = turns.then(|| TurnSummary::of(&r.turns));
         }
         Err(e) => line.failure = Some(e.to_string()),
     }
@@ -237,6 +254,51 @@ pub struct Summary {
     pub mean_fast_s: Option<f64>,
     /// Simulated time, s.
     pub simulated_s: f64,
+    /// With `--turns`: the worst turns of the batch, each named by its
+    /// maze (three a kind: least clearance, largest exit offset, largest
+    /// lateral acceleration).
+    pub worst_turns: Option<WorstTurns>,
+}
+
+/// The worst turns of a batch, with their mazes.
+#[derive(Clone, Debug, Default, Serialize, PartialEq)]
+pub struct WorstTurns {
+    /// Turns measured in all.
+    pub count: usize,
+    /// Least clearance to a wall or post first.
+    pub tightest: Vec<(String, TurnReport)>,
+    /// Largest exit offset from the centre line first.
+    pub widest_exit: Vec<(String, TurnReport)>,
+    /// Largest peak lateral acceleration first.
+    pub hardest: Vec<(String, TurnReport)>,
+}
+
+impl WorstTurns {
+    /// The three worst of each kind over `lines`' turn summaries.
+    fn of(lines: &[Line]) -> Option<WorstTurns> {
+        let measured: Vec<_> = lines
+            .iter()
+            .filter_map(|l| l.turns.as_ref().map(|t| (l.maze.as_str(), t)))
+            .collect();
+        if measured.is_empty() {
+            return None;
+        }
+        let worst = |pick: fn(&TurnSummary) -> &Option<TurnReport>, key: fn(&TurnReport) -> f64| {
+            let mut all: Vec<(String, TurnReport)> = measured
+                .iter()
+                .filter_map(|(maze, s)| pick(s).clone().map(|t| (maze.to_string(), t)))
+                .collect();
+            all.sort_by(|a, b| key(&b.1).total_cmp(&key(&a.1)));
+            all.truncate(3);
+            all
+        };
+        Some(WorstTurns {
+            count: measured.iter().map(|(_, s)| s.count).sum(),
+            tightest: worst(|s| &s.tightest, |t| -t.clearance_mm),
+            widest_exit: worst(|s| &s.widest_exit, |t| t.exit_offset_mm.abs()),
+            hardest: worst(|s| &s.hardest, |t| t.peak_lateral_mu_g),
+        })
+    }
 }
 
 impl Summary {
@@ -268,6 +330,7 @@ impl Summary {
         }
         s.mean_search_s = mean(search);
         s.mean_fast_s = mean(fast);
+        s.worst_turns = WorstTurns::of(lines);
         s
     }
 

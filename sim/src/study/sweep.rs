@@ -155,8 +155,8 @@ pub fn run_combination(
     let params = combo.iter().cloned().collect();
     let line = match apply(base, combo) {
         Ok(loaded) => match maze {
-            Some(path) => batch::run_maze(&loaded, path, stop)?,
-            None => batch::run_loaded(&loaded, &loaded.path.display().to_string(), stop)?,
+            Some(path) => batch::run_maze(&loaded, path, stop, false)?,
+            None => batch::run_loaded(&loaded, &loaded.path.display().to_string(), stop, false)?,
         },
         Err(e) => batch::failed(
             maze.map_or("(scene maze)".into(), |p| p.display().to_string()),

@@ -133,6 +133,16 @@ impl Judge {
         None
     }
 
+    /// The cell the axle was last seen in.
+    pub fn cell(&self) -> Option<Cell> {
+        self.cell
+    }
+
+    /// The kind of the run under way, if one is.
+    pub fn current_run(&self) -> Option<&'static str> {
+        self.current.as_ref().map(|r| r.kind)
+    }
+
     /// Whether `cell` (where the axle is now) is another cell than before.
     pub fn changed_cell(&self, cell: Option<Cell>) -> bool {
         cell != self.cell

@@ -15,6 +15,7 @@ pub mod injector;
 pub mod judge;
 pub mod logger;
 pub mod report;
+pub mod turns;
 pub mod watch;
 
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -35,6 +36,7 @@ use clock::Clock;
 use injector::Injector;
 use judge::Judge;
 use logger::{Events, FrameIn, Logger};
+use turns::Turns;
 use watch::Watch;
 
 /// How long the handler's touch takes (pick up, set down, start key), s.
@@ -59,6 +61,9 @@ pub struct Options<'a> {
     /// Set (by a Ctrl-C handler, say) to end the run early; the report
     /// then fails with "interrupted" and the logs are still finished.
     pub stop: Option<&'a AtomicBool>,
+    /// Measure every turn of every run (see [`turns`]): the report's
+    /// `turns`, and a `turn:` event in the logs.
+    pub turns: bool,
 }
 
 /// Runs the scene's competition in the physics twin.
@@ -131,6 +136,7 @@ pub fn run_with(loaded: &Loaded, mut options: Options) -> Result<TwinReport, Twi
             scene.time_limit_s,
         ),
         judge: Judge::new(file.start, file.goals, pose),
+        turns: options.turns.then(Turns::default),
         logger: Logger::default(),
         events: Events::new(logging),
         report,
@@ -158,6 +164,8 @@ struct Twin<'a, 't> {
     rng: ChaCha8Rng,
     clock: Clock,
     judge: Judge,
+    /// The turn measurements, when asked for.
+    turns: Option<Turns>,
     watch: Watch,
     logger: Logger,
     events: Events,
@@ -225,6 +233,9 @@ impl Twin<'_, '_> {
                 .frame(input, fw, board, &mut options.recorders, &mut self.events);
         }
         let slip = sample.slip[0].max(sample.slip[1]);
+        if let Some(turns) = &mut self.turns {
+            turns.step(self.board.mouse.world.clearance(), lateral, slip);
+        }
         self.report.peak_slip_m_s = self.report.peak_slip_m_s.max(slip);
         self.report.peak_lateral_mu_g = self.report.peak_lateral_mu_g.max(lateral);
         if !self.judge_step(t, p, slip, lateral) {
@@ -264,8 +275,16 @@ impl Twin<'_, '_> {
         if self.judge.changed_cell(cell) {
             self.watch.cell_entered(cell, file.start);
             let lost = self.board.mouse.lost_steps();
+            let from = self.judge.cell();
             self.judge
                 .gates(cell, t, self.fw.state(), lost, &mut self.events);
+            if let Some(turns) = &mut self.turns {
+                let before = turns.done.len();
+                turns.crossed(from, cell, p, t, self.judge.current_run());
+                for turn in &turns.done[before..] {
+                    self.events.push(t, Event::Turn(turns::line(turn)));
+                }
+            }
         }
         self.judge.turns(p.heading, slip, lateral);
         if self.fw.state() == RunState::Done {
@@ -314,6 +333,9 @@ impl Twin<'_, '_> {
         self.fw.poll(&mut self.board);
         self.judge.touched(t, self.start_pose);
         self.watch.touch_ended(&self.fw);
+        if let Some(turns) = &mut self.turns {
+            turns.touched();
+        }
         Ok(())
     }
 
@@ -340,6 +362,7 @@ impl Twin<'_, '_> {
             })
             .count() as u32;
         r.runs = std::mem::take(&mut self.judge.runs);
+        r.turns = self.turns.take().map(|t| t.done).unwrap_or_default();
         r.best_score_s = r
             .runs
             .iter()

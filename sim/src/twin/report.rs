@@ -6,6 +6,7 @@ use serde::Serialize;
 use firmware_core::Outcome;
 
 use super::injector::Injected;
+use super::turns::TurnReport;
 use crate::physics::world::Pose;
 
 /// One timed run (start cell left to goal cell entered).
@@ -77,6 +78,9 @@ pub struct TwinReport {
     pub failure: Option<String>,
     /// Best run score, s.
     pub best_score_s: Option<f64>,
+    /// Every turn of every run, when asked for (`--turns`).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub turns: Vec<TurnReport>,
     /// Axle positions (x, y, heading): the start, then every 10 ms; for
     /// pictures and logs.
     #[serde(skip)]
@@ -122,6 +126,7 @@ impl TwinReport {
             fast_path_followed: None,
             failure: None,
             best_score_s: None,
+            turns: Vec::new(),
             trajectory: Vec::new(),
             known_walls,
         }
