@@ -241,3 +241,80 @@ fn the_same_scene_and_seed_give_a_byte_identical_mcap_file() {
     let (_, c) = record(&loaded, None);
     assert!(a != c, "the seed drives the sensor noise, so the log");
 }
+
+/// The schemas each panel of the shipped Foxglove layout draws.
+fn accepted(panel: &str) -> &'static [&'static str] {
+    match panel {
+        "3D" => &[
+            "foxglove.SceneUpdate",
+            "foxglove.FrameTransform",
+            "foxglove.Grid",
+            "foxglove.PoseInFrame",
+        ],
+        "RosOut" => &["foxglove.Log"],
+        _ => &[],
+    }
+}
+
+#[test]
+fn the_foxglove_layout_names_only_topics_the_run_records_with_schemas_its_panels_draw() {
+    let layout: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(
+            mousetwin_tests::repo_root().join("tools/foxglove/mousetwin.json"),
+        )
+        .unwrap(),
+    )
+    .unwrap();
+    let (_, bytes) = record(&scene::builtin(), None);
+    let summary = mcap::Summary::read(&bytes).unwrap().expect("a summary");
+    let schema_of: BTreeMap<String, (String, Vec<u8>)> = summary
+        .channels
+        .values()
+        .map(|c| {
+            let s = c.schema.as_ref().expect("every channel has a schema");
+            (c.topic.clone(), (s.name.clone(), s.data.to_vec()))
+        })
+        .collect();
+    let mut named = 0;
+    for (id, config) in layout["configById"].as_object().unwrap() {
+        let panel = id.split('!').next().unwrap();
+        let mut topics: Vec<(String, Option<String>)> = Vec::new();
+        if let Some(t) = config["topics"].as_object() {
+            topics.extend(t.keys().map(|k| (k.clone(), None)));
+        }
+        for p in config["paths"].as_array().into_iter().flatten() {
+            let (topic, field) = p["value"].as_str().unwrap().split_once('.').unwrap();
+            topics.push((topic.to_string(), Some(field.to_string())));
+        }
+        if let Some(t) = config["topicToRender"].as_str() {
+            topics.push((t.to_string(), None));
+        }
+        assert!(!topics.is_empty(), "{id} names no topic");
+        for (topic, field) in topics {
+            let (schema, data) = schema_of
+                .get(&topic)
+                .unwrap_or_else(|| panic!("{id}: {topic} is not in the run's MCAP"));
+            match field {
+                // A plot reads a field: the message's schema must have it.
+                Some(field) => assert!(
+                    data.windows(field.len()).any(|w| w == field.as_bytes()),
+                    "{id}: {schema} has no field {field}"
+                ),
+                None => assert!(
+                    accepted(panel).contains(&schema.as_str()),
+                    "{id}: the {panel} panel does not draw {schema} ({topic})"
+                ),
+            }
+            named += 1;
+        }
+    }
+    assert!(named >= 12, "{named} topics named");
+    // Every panel the layout arranges is configured.
+    let arranged = layout["layout"].to_string();
+    for id in layout["configById"].as_object().unwrap().keys() {
+        assert!(
+            arranged.contains(&format!("\"{id}\"")),
+            "{id} is not placed"
+        );
+    }
+}

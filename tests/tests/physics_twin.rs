@@ -212,8 +212,14 @@ fn every_turn_of_the_default_run_is_measured_logged_and_clear_of_the_walls() {
         // A clean run touches nothing: room to the walls in every turn, and
         // the mouse near its line at the cell's edges.
         assert!(t.clearance_mm > 0.0 && t.clearance_mm < 90.0, "{t:?}");
-        assert!(t.entry_offset_mm.abs() < 20.0 && t.exit_offset_mm.abs() < 20.0, "{t:?}");
-        assert!(t.entry_heading_deg.abs() < 10.0 && t.exit_heading_deg.abs() < 10.0, "{t:?}");
+        assert!(
+            t.entry_offset_mm.abs() < 20.0 && t.exit_offset_mm.abs() < 20.0,
+            "{t:?}"
+        );
+        assert!(
+            t.entry_heading_deg.abs() < 10.0 && t.exit_heading_deg.abs() < 10.0,
+            "{t:?}"
+        );
         assert!(t.peak_lateral_mu_g <= r.peak_lateral_mu_g + 1e-12);
     }
     // Measuring observes and never steers: the same run without it.
