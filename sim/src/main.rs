@@ -7,7 +7,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use commands::{batch, bench, compare, maze, run, solve, sweep, validate};
+use commands::{batch, bench, compare, maze, report, run, solve, sweep, validate};
 
 /// Digital twin of a stepper-motor micromouse.
 #[derive(Parser)]
@@ -24,6 +24,7 @@ enum Command {
     Run(run::Run),
     Batch(batch::Batch),
     Sweep(sweep::Sweep),
+    Report(report::Report),
     Validate(validate::Validate),
     Maze(maze::MazeCmd),
     Bench(bench::Bench),
@@ -43,6 +44,7 @@ fn main() -> ExitCode {
         Command::Run(c) => c.run(),
         Command::Batch(c) => c.run(),
         Command::Sweep(c) => c.run(),
+        Command::Report(c) => c.run(),
         Command::Validate(c) => c.run(),
         Command::Maze(c) => c.run(),
         Command::Bench(c) => c.run(),

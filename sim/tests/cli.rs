@@ -73,6 +73,7 @@ fn every_command_has_help() {
         vec!["sweep", "--help"],
         vec!["run", "--help"],
         vec!["validate", "--help"],
+        vec!["report", "--help"],
     ] {
         let o = mousetwin(&args);
         assert!(o.status.success(), "{args:?}");
@@ -541,4 +542,82 @@ fn output_cut_short_by_a_closed_pipe_ends_quietly() {
     let o = child.wait_with_output().unwrap();
     let err = stderr(&o);
     assert!(!err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn report_draws_a_batch_with_its_failed_maze_and_refuses_a_line_that_is_not_one() {
+    let dir = temp("report");
+    let mazes = dir.join("mazes");
+    std::fs::create_dir_all(&mazes).unwrap();
+    let good = mazes.join("good.txt");
+    let o = mousetwin(&[
+        "maze",
+        "generate",
+        "--seed",
+        "3",
+        "-o",
+        good.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    // Solvable, but its start cell is open to the east: the firmware sees
+    // a sensor fault at the start key and the run fails where it stands.
+    std::fs::write(
+        mazes.join("fault.txt"),
+        "o---o---o---o---o\n|               |\no   o---o---o   o\n|   |     G |   |\no   o   o---o   o\n|   |           |\no   o---o---o   o\n| S             |\no---o---o---o---o\n",
+    )
+    .unwrap();
+    let lines = dir.join("runs.jsonl");
+    let o = mousetwin(&[
+        "batch",
+        mazes.to_str().unwrap(),
+        "--output",
+        lines.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let svg = dir.join("report.svg");
+    let o = mousetwin(&[
+        "report",
+        lines.to_str().unwrap(),
+        "--svg",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("2 mazes, 1 failed"), "{}", stderr(&o));
+    let picture = std::fs::read_to_string(&svg).unwrap();
+    assert!(
+        picture.contains("search run, 1 clean of 2 solvable"),
+        "titles"
+    );
+    assert!(picture.contains("failures by kind (1)"));
+    assert!(
+        picture.contains("fault.txt: sensor fault"),
+        "the failed maze, named"
+    );
+    assert!(picture.contains("<circle"), "a ring where the run ended");
+    // A line that is not a batch line: the file and line, what was expected.
+    let bad = dir.join("bad.jsonl");
+    std::fs::write(
+        &bad,
+        format!(
+            "{}\nnot json\n",
+            std::fs::read_to_string(&lines)
+                .unwrap()
+                .lines()
+                .next()
+                .unwrap()
+        ),
+    )
+    .unwrap();
+    let o = mousetwin(&[
+        "report",
+        bad.to_str().unwrap(),
+        "--svg",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    assert!(
+        stderr(&o).contains(&format!("{}:2: expected a batch line", bad.display())),
+        "{}",
+        stderr(&o)
+    );
 }

@@ -8,6 +8,7 @@ pub mod bench;
 pub mod compare;
 pub mod maze;
 pub mod parallel;
+pub mod report;
 pub mod run;
 pub mod solve;
 pub mod sweep;

@@ -108,6 +108,10 @@ pub struct Line {
     /// The run's turns, summarised (`--turns`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub turns: Option<TurnSummary>,
+    /// Where the axle was at the end of a competition that was not clean,
+    /// m (for `mousetwin report`'s pictures of the failures).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub failed_at: Option<[f64; 2]>,
 }
 
 fn run_line(r: &RunReport) -> RunLine {
@@ -139,6 +143,7 @@ pub fn failed(path: String, why: String) -> Line {
         peak_lateral_mu_g: 0.0,
         maze_time_s: 0.0,
         turns: None,
+        failed_at: None,
     }
 }
 
@@ -199,6 +204,9 @@ pub fn run_loaded(
             line.peak_lateral_mu_g = r.peak_lateral_mu_g;
             line.maze_time_s = r.maze_time_s;
             line.turns = turns.then(|| TurnSummary::of(&r.turns));
+            if !line.clean {
+                line.failed_at = r.trajectory.last().map(|p| [p.x, p.y]);
+            }
         }
         Err(e) => line.failure = Some(e.to_string()),
     }
@@ -206,7 +214,7 @@ pub fn run_loaded(
 }
 
 /// The kind of a failure, for counting: the judge's word for it.
-fn failure_kind(failure: &str) -> &'static str {
+pub fn failure_kind(failure: &str) -> &'static str {
     const KINDS: [(&str, &str); 10] = [
         ("crash", "crash"),
         // "stuck at …": the twin saw a stall (the firmware drove, the
