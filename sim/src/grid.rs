@@ -302,32 +302,17 @@ pub fn run_logged(
         s.heading = file.start_heading();
         s.turns += out.quarter_turns();
     }
-    let mut fewest = None;
-    let mut timed = None;
-    if s.outcome == Outcome::Solved {
-        let mut probe = brain.clone();
-        let mut quiet = GridLog {
-            recorders: &mut [],
-            t_s: 0.0,
-            walls: None,
-            steps: None,
-        };
-        let (limits, at) = (&settings.limits, (s.pos, s.heading));
-        fewest = follow(
-            &mut probe,
+    let (fewest, timed) = if s.outcome == Outcome::Solved {
+        fast_runs(
             file,
-            RouteKind::FewestCells,
-            limits,
-            at,
-            &mut quiet,
-        )?;
-        log.event(Event::RunStart("fast"));
-        let start_s = log.t_s;
-        timed = follow(&mut brain, file, RouteKind::LeastTime, limits, at, &mut log)?;
-        if timed.is_some() {
-            log.event(Event::Goal("fast", log.t_s - start_s));
-        }
-    }
+            &mut brain,
+            &settings.limits,
+            (s.pos, s.heading),
+            &mut log,
+        )?
+    } else {
+        (None, None)
+    };
     log.event(Event::End(
         (s.outcome != Outcome::Solved).then(|| format!("the search ended: {}", s.outcome.name())),
     ));
@@ -348,6 +333,40 @@ pub fn run_logged(
         is_shortest,
         trajectory: s.trajectory,
     })
+}
+
+/// The fast-run plans from `at` once the search solved the maze: the
+/// fewest-cell one (planned on a copy of the brain, not logged) and the
+/// least-time one the fast run drives (logged).
+fn fast_runs(
+    file: &MazeFile,
+    brain: &mut Brain,
+    limits: &MotionLimits,
+    at: (Cell, Dir),
+    log: &mut GridLog,
+) -> Result<(Option<PathStats>, Option<PathStats>), GridError> {
+    let mut probe = brain.clone();
+    let mut quiet = GridLog {
+        recorders: &mut [],
+        t_s: 0.0,
+        walls: None,
+        steps: None,
+    };
+    let fewest = follow(
+        &mut probe,
+        file,
+        RouteKind::FewestCells,
+        limits,
+        at,
+        &mut quiet,
+    )?;
+    log.event(Event::RunStart("fast"));
+    let start_s = log.t_s;
+    let timed = follow(brain, file, RouteKind::LeastTime, limits, at, log)?;
+    if timed.is_some() {
+        log.event(Event::Goal("fast", log.t_s - start_s));
+    }
+    Ok((fewest, timed))
 }
 
 /// Where a grid search ended and what it counted.

@@ -65,6 +65,21 @@ pub fn draw(path: &Path, file: &MazeFile, report: &TwinReport) -> anyhow::Result
                 .map(|[a, b]| PathElement::new(vec![a, b], RED.stroke_width(2))),
         )
         .map_err(|e| fail(&e))?;
+    chart
+        .draw_series(
+            stretches(report)
+                .into_iter()
+                .map(|(c, points)| PathElement::new(points, c.stroke_width(2))),
+        )
+        .map_err(|e| fail(&e))?;
+    root.present()
+        .with_context(|| format!("{}: cannot write", path.display()))?;
+    Ok(())
+}
+
+/// The path driven as stretches of one colour each: blue in the search
+/// run, orange in a fast run, grey between runs.
+fn stretches(report: &TwinReport) -> Vec<(RGBColor, Vec<(f64, f64)>)> {
     // Colour each 10 ms sample by the timed run it belongs to.
     let colour = |t: f64| {
         report
@@ -94,14 +109,5 @@ pub fn draw(path: &Path, file: &MazeFile, report: &TwinReport) -> anyhow::Result
             }
         }
     }
-    chart
-        .draw_series(
-            stretches
-                .into_iter()
-                .map(|(c, points)| PathElement::new(points, c.stroke_width(2))),
-        )
-        .map_err(|e| fail(&e))?;
-    root.present()
-        .with_context(|| format!("{}: cannot write", path.display()))?;
-    Ok(())
+    stretches
 }

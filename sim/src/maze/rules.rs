@@ -63,13 +63,20 @@ pub fn validate(file: &MazeFile) -> Vec<RuleCheck> {
         ok: entrances.len() == 1,
         detail: format!("{} entrances: {}", entrances.len(), entrances.join(", ")),
     });
+    checks.push(posts_touch_walls(file));
+    checks.extend(reachability(file));
+    checks
+}
+
+/// Every post but the goal centre's touches a wall.
+fn posts_touch_walls(file: &MazeFile) -> RuleCheck {
     let bare: Vec<String> = bare_posts(file)
         .iter()
         .take(5)
         .map(|(x, y)| format!("({x}, {y})"))
         .collect();
     let bare_count = bare_posts(file).len();
-    checks.push(RuleCheck {
+    RuleCheck {
         rule: "every post touches a wall",
         ok: bare_count == 0,
         detail: if bare_count == 0 {
@@ -80,28 +87,34 @@ pub fn validate(file: &MazeFile) -> Vec<RuleCheck> {
                 bare.join(", ")
             )
         },
-    });
+    }
+}
+
+/// No cell is unreachable from the start, and the goal is reachable.
+fn reachability(file: &MazeFile) -> [RuleCheck; 2] {
+    let m = &file.maze;
     let mut start = CellSet::new();
     start.insert(file.start);
     let mut map = StepMap::new();
     map.flood(m, &start, Unknown::Wall, &CellSet::new());
     let unreachable: Vec<Cell> = m.cells().filter(|&c| map.get(c) == UNREACHABLE).collect();
-    checks.push(RuleCheck {
-        rule: "no unreachable cell",
-        ok: unreachable.is_empty(),
-        detail: format!("{} unreachable cells", unreachable.len()),
-    });
     let goal_reachable = file.goals.iter().any(|g| map.get(g) != UNREACHABLE);
-    checks.push(RuleCheck {
-        rule: "goal reachable",
-        ok: goal_reachable,
-        detail: if goal_reachable {
-            "a path exists".into()
-        } else {
-            "no path from the start to the goal".into()
+    [
+        RuleCheck {
+            rule: "no unreachable cell",
+            ok: unreachable.is_empty(),
+            detail: format!("{} unreachable cells", unreachable.len()),
         },
-    });
-    checks
+        RuleCheck {
+            rule: "goal reachable",
+            ok: goal_reachable,
+            detail: if goal_reachable {
+                "a path exists".into()
+            } else {
+                "no path from the start to the goal".into()
+            },
+        },
+    ]
 }
 
 /// Interior posts touching no wall, except posts inside the goal area.

@@ -110,6 +110,57 @@ fn v2(x: f64, y: f64) -> Vector {
     Vector::new(x as Real, y as Real)
 }
 
+/// For each cell of `file` (row-major), the wall boxes that touch its
+/// square: the IR rays' broad phase.
+fn parts_by_cell(file: &MazeFile) -> Vec<Vec<u16>> {
+    let (w, h) = (file.maze.width() as i64, file.maze.height() as i64);
+    let mut cell_parts = vec![Vec::new(); (w * h) as usize];
+    for (i, &(x, y, hx, hy)) in wall_boxes(file).iter().enumerate() {
+        let span = |lo: f64, hi: f64, n: i64| {
+            ((lo / CELL_M).floor() as i64).max(0)..=((hi / CELL_M).floor() as i64).min(n - 1)
+        };
+        for cy in span(y - hy, y + hy, h) {
+            for cx in span(x - hx, x + hx, w) {
+                cell_parts[(cy * w + cx) as usize].push(i as u16);
+            }
+        }
+    }
+    cell_parts
+}
+
+/// The walls and posts of `file` as one fixed compound collider (the
+/// broad phase then tracks two colliders, and parry's own tree finds the
+/// boxes), and its parts as world-frame boxes.
+fn insert_walls(
+    physics: &mut PhysicsWorld,
+    file: &MazeFile,
+) -> (ColliderHandle, Vec<parry2d::bounding_volume::Aabb>) {
+    let ground = physics.insert_body(RigidBodyBuilder::fixed());
+    let boxes = wall_boxes(file)
+        .into_iter()
+        .map(|(x, y, hx, hy)| {
+            (
+                Pose2::from_translation(v2(x, y)),
+                SharedShape::cuboid(hx as Real, hy as Real),
+            )
+        })
+        .collect();
+    let walls =
+        physics.insert_collider(ColliderBuilder::compound(boxes).friction(0.3), Some(ground));
+    let collider = &physics.colliders[walls];
+    let parts = collider
+        .shape()
+        .as_compound()
+        .map_or(Vec::new(), |compound| {
+            compound
+                .shapes()
+                .iter()
+                .map(|(pose, shape)| shape.compute_aabb(&(collider.position() * pose)))
+                .collect()
+        });
+    (walls, parts)
+}
+
 impl World {
     /// A world with the walls of `maze` (or an open floor) and the mouse at
     /// `pose`, at rest; physics steps of `dt` seconds.
@@ -129,40 +180,9 @@ impl World {
         let walls = maze.map(|file| {
             let (w, h) = (file.maze.width() as i64, file.maze.height() as i64);
             size = (w, h);
-            cell_parts = vec![Vec::new(); (w * h) as usize];
-            for (i, &(x, y, hx, hy)) in wall_boxes(file).iter().enumerate() {
-                let span = |lo: f64, hi: f64, n: i64| {
-                    ((lo / CELL_M).floor() as i64).max(0)
-                        ..=((hi / CELL_M).floor() as i64).min(n - 1)
-                };
-                for cy in span(y - hy, y + hy, h) {
-                    for cx in span(x - hx, x + hx, w) {
-                        cell_parts[(cy * w + cx) as usize].push(i as u16);
-                    }
-                }
-            }
-            // One compound collider: the broad phase then tracks two
-            // colliders, and parry's own tree finds the boxes.
-            let ground = physics.insert_body(RigidBodyBuilder::fixed());
-            let boxes = wall_boxes(file)
-                .into_iter()
-                .map(|(x, y, hx, hy)| {
-                    (
-                        Pose2::from_translation(v2(x, y)),
-                        SharedShape::cuboid(hx as Real, hy as Real),
-                    )
-                })
-                .collect();
-            let walls = physics
-                .insert_collider(ColliderBuilder::compound(boxes).friction(0.3), Some(ground));
-            let collider = &physics.colliders[walls];
-            if let Some(compound) = collider.shape().as_compound() {
-                parts = compound
-                    .shapes()
-                    .iter()
-                    .map(|(pose, shape)| shape.compute_aabb(&(collider.position() * pose)))
-                    .collect();
-            }
+            cell_parts = parts_by_cell(file);
+            let (walls, boxes) = insert_walls(&mut physics, file);
+            parts = boxes;
             walls
         });
         let com = robot.com_ahead_mm / 1000.0;

@@ -93,23 +93,11 @@ pub fn run_with(loaded: &Loaded, mut options: Options) -> Result<TwinReport, Twi
             file.name
         ))
     })?;
-    let mut pose = cell_pose(file.start, file.start_heading());
-    let (along, across, turn) = scene.start_error;
-    (pose.x, pose.y) = pose.apply((along / 1000.0, across / 1000.0));
-    pose.heading += turn.to_radians();
+    let pose = start_pose(loaded);
     let mut mouse = Mouse::new(Some(file), robot, pose, 1.0 / scene.physics_hz);
     let logging = !options.recorders.is_empty();
     if logging {
-        let info = RunInfo::new(
-            loaded.path.display().to_string(),
-            robot.name.clone(),
-            scene.seed,
-            file,
-            robot,
-        );
-        for r in options.recorders.iter_mut() {
-            r.begin(&info);
-        }
+        begin_logs(loaded, &mut options.recorders);
     }
     let report = TwinReport::new(
         file.name.clone(),
@@ -152,6 +140,32 @@ pub fn run_with(loaded: &Loaded, mut options: Options) -> Result<TwinReport, Twi
         }
     }
     Ok(twin.finish(&mut options.recorders))
+}
+
+/// Where the handler sets the mouse down: the start cell's centre, facing
+/// out, with the scene's placement error.
+fn start_pose(loaded: &Loaded) -> Pose {
+    let file = &loaded.maze;
+    let mut pose = cell_pose(file.start, file.start_heading());
+    let (along, across, turn) = loaded.scene.start_error;
+    (pose.x, pose.y) = pose.apply((along / 1000.0, across / 1000.0));
+    pose.heading += turn.to_radians();
+    pose
+}
+
+/// Begins every log with what is fixed for the whole run.
+fn begin_logs(loaded: &Loaded, recorders: &mut [&mut dyn Recorder]) {
+    let robot = &loaded.robot;
+    let info = RunInfo::new(
+        loaded.path.display().to_string(),
+        robot.name.clone(),
+        loaded.scene.seed,
+        &loaded.maze,
+        robot,
+    );
+    for r in recorders.iter_mut() {
+        r.begin(&info);
+    }
 }
 
 /// The competition under way.
