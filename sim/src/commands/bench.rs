@@ -89,7 +89,7 @@ fn search(paths: &[PathBuf], algorithm: Strategy, repeat: usize) -> Result<ExitC
         s.p90
     );
     println!(
-        "kerikun11 MazeLib reference: 24 ms per search on this machine; ratio MazeLib / mousetwin = {:.1}x",
+        "kerikun11 MazeLib reference: 24 ms per search, measured once (session 3, on this machine when it was busier): ratio MazeLib / mousetwin = {:.1}x, indicative only",
         24.0 / s.median
     );
     Ok(ExitCode::SUCCESS)
