@@ -63,10 +63,7 @@ fn a_recorded_run_reads_back_with_every_channel_and_the_final_wall_map() {
     let stats = summary.stats.as_ref().expect("statistics");
     assert!(!summary.chunk_indexes.is_empty(), "chunked");
     assert!(
-        summary
-            .chunk_indexes
-            .iter()
-            .all(|c| c.compression == "zstd"),
+        summary.chunk_indexes.iter().all(|c| c.compression == "lz4"),
         "compressed"
     );
     let mut counts: BTreeMap<String, u64> = BTreeMap::new();
@@ -89,16 +86,17 @@ fn a_recorded_run_reads_back_with_every_channel_and_the_final_wall_map() {
     // One frame every 10 ms of simulated time, on every per-frame channel
     // (the trajectory also holds the start pose).
     let frames = report.trajectory.len() as u64 - 1;
-    for topic in [
-        "/mouse/pose",
-        "/firmware/pose",
-        "/tf",
-        "/wheels",
-        "/drive",
-        "/ir",
-    ] {
+    for topic in ["/mouse/pose", "/tf", "/wheels", "/drive", "/ir"] {
         assert_eq!(counts[topic], frames, "{topic}");
     }
+    // The believed pose changes only at the firmware's decisions: it is
+    // written then (a frame on or after each, one cell at a time).
+    let cells: u64 = report.runs.iter().map(|r| r.cells as u64).sum();
+    assert!(
+        (cells..frames / 10).contains(&counts["/firmware/pose"]),
+        "{} believed poses for {cells} cells of timed runs",
+        counts["/firmware/pose"]
+    );
     assert_eq!(counts["/maze"], 1);
     assert_eq!(counts["/mouse/outline"], 1);
     // The map grows cell by cell: many changes, far fewer than frames.

@@ -50,7 +50,7 @@ struct Drive {
 }
 
 /// The channels, in the order they are registered.
-#[derive(Clone, Copy)]
+#[derive(Clone, Copy, PartialEq)]
 enum Topic {
     Maze,
     Pose,
@@ -73,8 +73,83 @@ pub struct McapLog {
     channels: Vec<u16>,
     sequence: u32,
     buffer: Vec<u8>,
-    sensors: Vec<String>,
+    /// The believed pose last written: it changes only at the firmware's
+    /// decisions, so it is written only then.
+    believed: Option<(f64, f64, f64)>,
+    /// The per-frame messages, refilled each frame.
+    messages: FrameMessages,
     error: Option<anyhow::Error>,
+}
+
+/// The messages of a frame, kept from one frame to the next: their names
+/// and frame ids are set once, their numbers refilled.
+struct FrameMessages {
+    pose: fg::PoseInFrame,
+    tf: fg::FrameTransform,
+    wheels: fg::JointStates,
+    ir: fg::SceneUpdate,
+}
+
+impl Default for FrameMessages {
+    fn default() -> FrameMessages {
+        FrameMessages {
+            pose: fg::PoseInFrame {
+                frame_id: "maze".into(),
+                ..Default::default()
+            },
+            tf: fg::FrameTransform {
+                parent_frame_id: "maze".into(),
+                child_frame_id: "mouse".into(),
+                ..Default::default()
+            },
+            wheels: fg::JointStates {
+                joints: ["left_wheel", "right_wheel"]
+                    .map(|name| fg::JointState {
+                        name: name.into(),
+                        ..Default::default()
+                    })
+                    .to_vec(),
+                ..Default::default()
+            },
+            ir: fg::SceneUpdate {
+                entities: vec![entity(0.0, "maze", "ir")],
+                ..Default::default()
+            },
+        }
+    }
+}
+
+/// Refills the IR scene with a frame's rays (coloured by level), their
+/// hit points, and the codes by sensor (the keys set by `begin`).
+fn fill_ir(scene: &mut fg::SceneUpdate, f: &Frame) {
+    use std::fmt::Write;
+    let ir = &mut scene.entities[0];
+    ir.timestamp = stamp(f.t_s);
+    ir.lines
+        .resize_with(f.ir.len(), || line_list(&[[(0.0, 0.0); 2]], 0.001, None));
+    ir.spheres.clear();
+    for (k, reading) in f.ir.iter().enumerate() {
+        let (x0, y0) = reading.from;
+        let reach = reading.hit.unwrap_or(reading.range);
+        let (s, c) = reading.angle.sin_cos();
+        let end = (x0 + c * reach, y0 + s * reach);
+        let (r, g, b) = level_rgb(reading.code);
+        let line = &mut ir.lines[k];
+        line.points.clear();
+        line.points.extend([p3(x0, y0), p3(end.0, end.1)]);
+        line.color = rgba(r, g, b, 1.0);
+        if reading.hit.is_some() {
+            ir.spheres.push(fg::SpherePrimitive {
+                pose: at(end.0, end.1),
+                size: v3(0.006, 0.006, 0.006),
+                color: rgba(r, g, b, 1.0),
+            });
+        }
+        if let Some(kv) = ir.metadata.get_mut(k) {
+            kv.value.clear();
+            let _ = write!(kv.value, "{}", reading.code);
+        }
+    }
 }
 
 fn ns(t_s: f64) -> u64 {
@@ -206,7 +281,7 @@ impl McapLog {
         let file =
             File::create(path).with_context(|| format!("{}: cannot create", path.display()))?;
         let writer = mcap::WriteOptions::new()
-            .compression(Some(mcap::Compression::Zstd))
+            .compression(Some(mcap::Compression::Lz4))
             .create(BufWriter::new(file))
             .with_context(|| format!("{}: cannot start the MCAP file", path.display()))?;
         Ok(McapLog {
@@ -215,7 +290,8 @@ impl McapLog {
             channels: Vec::new(),
             sequence: 0,
             buffer: Vec::new(),
-            sensors: Vec::new(),
+            believed: None,
+            messages: FrameMessages::default(),
             error: None,
         })
     }
@@ -292,50 +368,21 @@ impl McapLog {
         ];
         Ok(())
     }
-
-    /// The IR rays of a frame, coloured by level, their hit points, and
-    /// the codes by sensor name, as one scene update.
-    fn write_ir(&mut self, f: &Frame) {
-        let t = f.t_s;
-        let mut ir = entity(t, "maze", "ir");
-        for (k, reading) in f.ir.iter().enumerate() {
-            let (x0, y0) = reading.from;
-            let reach = reading.hit.unwrap_or(reading.range);
-            let (s, c) = reading.angle.sin_cos();
-            let end = (x0 + c * reach, y0 + s * reach);
-            let (r, g, b) = level_rgb(reading.code);
-            ir.lines
-                .push(line_list(&[[reading.from, end]], 0.001, rgba(r, g, b, 1.0)));
-            if reading.hit.is_some() {
-                ir.spheres.push(fg::SpherePrimitive {
-                    pose: at(end.0, end.1),
-                    size: v3(0.006, 0.006, 0.006),
-                    color: rgba(r, g, b, 1.0),
-                });
-            }
-            ir.metadata.push(fg::KeyValuePair {
-                key: self
-                    .sensors
-                    .get(k)
-                    .cloned()
-                    .unwrap_or_else(|| format!("U{}", k + 1)),
-                value: reading.code.to_string(),
-            });
-        }
-        self.write(
-            Topic::Ir,
-            t,
-            &fg::SceneUpdate {
-                entities: vec![ir],
-                ..Default::default()
-            },
-        );
-    }
 }
 
 impl Recorder for McapLog {
     fn begin(&mut self, info: &RunInfo) {
-        self.sensors = info.sensors.clone();
+        // The IR codes' keys: the robot file's sensor names.
+        self.messages.ir.entities[0].metadata = (0..5)
+            .map(|k| fg::KeyValuePair {
+                key: info
+                    .sensors
+                    .get(k)
+                    .cloned()
+                    .unwrap_or_else(|| format!("U{}", k + 1)),
+                value: String::new(),
+            })
+            .collect();
         if let Err(e) = self.open(info) {
             return self.fail(e);
         }
@@ -383,46 +430,28 @@ impl Recorder for McapLog {
 
     fn frame(&mut self, f: &Frame) {
         let t = f.t_s;
-        for (topic, p) in [(Topic::Pose, f.pose), (Topic::Believed, f.believed)] {
-            self.write(
-                topic,
-                t,
-                &fg::PoseInFrame {
-                    timestamp: stamp(t),
-                    frame_id: "maze".into(),
-                    pose: pose(p),
-                },
-            );
+        let b = f.believed;
+        let believed_changed = self.believed != Some((b.x, b.y, b.heading));
+        self.believed = Some((b.x, b.y, b.heading));
+        // The frame's messages are kept and refilled: no allocation a frame.
+        let mut m = std::mem::take(&mut self.messages);
+        m.pose.timestamp = stamp(t);
+        m.pose.pose = pose(f.pose);
+        self.write(Topic::Pose, t, &m.pose);
+        if believed_changed {
+            m.pose.pose = pose(f.believed);
+            self.write(Topic::Believed, t, &m.pose);
         }
-        self.write(
-            Topic::Tf,
-            t,
-            &fg::FrameTransform {
-                timestamp: stamp(t),
-                parent_frame_id: "maze".into(),
-                child_frame_id: "mouse".into(),
-                translation: v3(f.pose.x, f.pose.y, 0.0),
-                rotation: yaw(f.pose.heading),
-            },
-        );
-        let joints = ["left_wheel", "right_wheel"]
-            .iter()
-            .zip(&f.wheels)
-            .map(|(name, w)| fg::JointState {
-                name: (*name).into(),
-                position: Some(w.angle_rad),
-                velocity: Some(w.speed_rad_s),
-                ..Default::default()
-            })
-            .collect();
-        self.write(
-            Topic::Wheels,
-            t,
-            &fg::JointStates {
-                timestamp: stamp(t),
-                joints,
-            },
-        );
+        m.tf.timestamp = stamp(t);
+        m.tf.translation = v3(f.pose.x, f.pose.y, 0.0);
+        m.tf.rotation = yaw(f.pose.heading);
+        self.write(Topic::Tf, t, &m.tf);
+        m.wheels.timestamp = stamp(t);
+        for (joint, w) in m.wheels.joints.iter_mut().zip(&f.wheels) {
+            joint.position = Some(w.angle_rad);
+            joint.velocity = Some(w.speed_rad_s);
+        }
+        self.write(Topic::Wheels, t, &m.wheels);
         let [l, r] = f.wheels;
         self.write(
             Topic::Drive,
@@ -438,7 +467,9 @@ impl Recorder for McapLog {
                 forward_mu_g: f.forward_mu_g,
             },
         );
-        self.write_ir(f);
+        fill_ir(&mut m.ir, f);
+        self.write(Topic::Ir, t, &m.ir);
+        self.messages = m;
     }
 
     fn walls(&mut self, t_s: f64, maze: &Maze) {

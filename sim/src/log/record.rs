@@ -89,7 +89,7 @@ pub struct Frame {
     pub wheels: [Wheel; 2],
     /// Lateral acceleration (10 ms mean) over μ·g.
     pub lateral_mu_g: f64,
-    /// Forward acceleration of the body over the last physics step over μ·g.
+    /// Forward acceleration of the body (10 ms mean) over μ·g.
     pub forward_mu_g: f64,
     /// The latest IR sample.
     pub ir: [Reading; 5],

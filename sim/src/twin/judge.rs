@@ -32,6 +32,7 @@ pub(super) struct Judge {
     /// The timed runs, in order.
     pub runs: Vec<RunReport>,
     lateral_window: VecDeque<f64>,
+    forward_window: VecDeque<f64>,
     /// Wall contacts begun.
     pub contacts: u32,
     lost_at_start: u64,
@@ -63,6 +64,7 @@ impl Judge {
             current: None,
             runs: Vec::new(),
             lateral_window: VecDeque::new(),
+            forward_window: VecDeque::new(),
             contacts: 0,
             lost_at_start: 0,
             touches: 0,
@@ -81,6 +83,16 @@ impl Judge {
             self.lateral_window.pop_front();
         }
         (self.lateral_window.iter().sum::<f64>() / self.lateral_window.len() as f64).abs() / mu_g
+    }
+
+    /// The forward acceleration over μ·g as a mean over the last `window`
+    /// physics steps (10 ms), `forward` (m/s²) the newest; signed.
+    pub fn forward(&mut self, forward: f64, window: usize, mu_g: f64) -> f64 {
+        self.forward_window.push_back(forward);
+        if self.forward_window.len() > window {
+            self.forward_window.pop_front();
+        }
+        self.forward_window.iter().sum::<f64>() / self.forward_window.len() as f64 / mu_g
     }
 
     /// Wall contacts: each one begun is counted; pressing on a wall for

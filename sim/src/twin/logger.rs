@@ -71,8 +71,8 @@ pub(super) struct FrameIn<'s> {
     pub sample: &'s StepSample,
     /// The 10 ms mean lateral acceleration over μ·g.
     pub lateral_mu_g: f64,
-    /// μ·g, m/s².
-    pub mu_g: f64,
+    /// The 10 ms mean forward acceleration over μ·g.
+    pub forward_mu_g: f64,
     /// The last IR readings.
     pub ir: [Reading; 5],
 }
@@ -99,7 +99,7 @@ impl Logger {
             believed: cell_pose(brain.position(), brain.heading()),
             wheels,
             lateral_mu_g: input.lateral_mu_g,
-            forward_mu_g: input.sample.forward / input.mu_g,
+            forward_mu_g: input.forward_mu_g,
             ir: input.ir,
         };
         let lost = board.mouse.lost_steps();

@@ -227,6 +227,7 @@ impl Twin<'_, '_> {
         // Acceleration over μ·g, as a 10 ms mean.
         let window = (scene.physics_hz / 100.0).round().max(1.0) as usize;
         let lateral = self.judge.lateral(sample.lateral, window, self.mu_g);
+        let forward = self.judge.forward(sample.forward, window, self.mu_g);
         let frame_due = self
             .step_index
             .is_multiple_of((scene.physics_hz as u64 / 100).max(1));
@@ -239,7 +240,7 @@ impl Twin<'_, '_> {
                 pose: p,
                 sample: &sample,
                 lateral_mu_g: lateral,
-                mu_g: self.mu_g,
+                forward_mu_g: forward,
                 ir: self.last_ir,
             };
             let (fw, board) = (&self.fw, &self.board);
