@@ -226,6 +226,7 @@ impl GridLog<'_, '_> {
             believed: crate::physics::world::cell_pose(brain.position(), brain.heading()),
             wheels: Default::default(),
             lateral_mu_g: 0.0,
+            raw_mu_g: (0.0, 0.0),
             forward_mu_g: 0.0,
             ir,
         };

@@ -91,6 +91,9 @@ pub struct Frame {
     pub lateral_mu_g: f64,
     /// Forward acceleration of the body (10 ms mean) over μ·g.
     pub forward_mu_g: f64,
+    /// Lateral and forward acceleration over μ·g in the physics step of
+    /// this frame alone (raw, before the 10 ms mean).
+    pub raw_mu_g: (f64, f64),
     /// The latest IR sample.
     pub ir: [Reading; 5],
 }

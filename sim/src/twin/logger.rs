@@ -73,6 +73,8 @@ pub(super) struct FrameIn<'s> {
     pub lateral_mu_g: f64,
     /// The 10 ms mean forward acceleration over μ·g.
     pub forward_mu_g: f64,
+    /// μ·g, m/s².
+    pub mu_g: f64,
     /// The last IR readings.
     pub ir: [Reading; 5],
 }
@@ -100,6 +102,10 @@ impl Logger {
             wheels,
             lateral_mu_g: input.lateral_mu_g,
             forward_mu_g: input.forward_mu_g,
+            raw_mu_g: (
+                input.sample.lateral.abs() / input.mu_g,
+                input.sample.forward / input.mu_g,
+            ),
             ir: input.ir,
         };
         let lost = board.mouse.lost_steps();

@@ -241,6 +241,7 @@ impl Twin<'_, '_> {
                 sample: &sample,
                 lateral_mu_g: lateral,
                 forward_mu_g: forward,
+                mu_g: self.mu_g,
                 ir: self.last_ir,
             };
             let (fw, board) = (&self.fw, &self.board);

@@ -176,6 +176,7 @@ impl RerunLog {
                 [f.wheels[0].slip_m_s, f.wheels[1].slip_m_s]
             }),
             ("plots/accel_mu_g", |f| [f.lateral_mu_g, f.forward_mu_g]),
+            ("plots/accel_raw_mu_g", |f| [f.raw_mu_g.0, f.raw_mu_g.1]),
         ] {
             let scalars = rerun::Scalars::new(frames.iter().flat_map(value))
                 .columns(std::iter::repeat_n(2, n));

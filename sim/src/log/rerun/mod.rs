@@ -64,8 +64,8 @@ pub struct RerunLog {
 /// Simulated seconds of frames sent together (one chunk per entity).
 const CHUNK_S: f64 = 10.0;
 
-/// Frames between two rows of the growing path (a quarter second).
-const PATH_EVERY: usize = 25;
+/// Frames between two rows of the growing path (half a second).
+const PATH_EVERY: usize = 50;
 
 /// Half the width of the path drawn, m: 24 mm wide, about 3 pixels when
 /// the whole maze fills a 400-pixel view (the viewer check fails on a
@@ -121,6 +121,12 @@ fn blueprint() -> Blueprint {
     let drive = Vertical::new([
         TimeSeriesView::new("Acceleration / μ·g (10 ms means)")
             .with_origin("plots/accel_mu_g")
+            .into(),
+        // Raw, a physics step at each frame: there, but not shown until
+        // made visible in the blueprint panel.
+        TimeSeriesView::new("Acceleration / μ·g (raw)")
+            .with_origin("plots/accel_raw_mu_g")
+            .with_visible(false)
             .into(),
         TimeSeriesView::new("Step rates (steps/s)")
             .with_origin("plots/step_rate")
@@ -279,11 +285,13 @@ impl RerunLog {
                 .log_static(entity, &rerun::SeriesLines::new().with_names(names));
             self.keep(r);
         }
-        let r = self.rec.log_static(
-            "plots/accel_mu_g",
-            &rerun::SeriesLines::new().with_names(["lateral", "forward"]),
-        );
-        self.keep(r);
+        for entity in ["plots/accel_mu_g", "plots/accel_raw_mu_g"] {
+            let r = self.rec.log_static(
+                entity,
+                &rerun::SeriesLines::new().with_names(["lateral", "forward"]),
+            );
+            self.keep(r);
+        }
     }
 
     fn keep(&mut self, r: rerun::RecordingStreamResult<()>) {
