@@ -32,9 +32,10 @@ WALL = (190, 190, 190)
 SEARCH = (20, 60, 200)
 FAST = (230, 120, 0)
 MOUSE = (10, 40, 140)
-# The default run's view covers about 3.6 % walls, 0.36 % search path,
-# 0.21 % fast path and 0.013 % mouse (its disc, 80 pixels); a hairline
-# path (the view before session 5) covers an eighth of that or less.
+# The default run's view (docs/viewer.png) covers 3.9 % walls, 0.20 %
+# search path, 0.29 % fast path (drawn over the search path) and 0.011 %
+# mouse (its disc, about 70 pixels); the hairline view before session 5
+# (hairline.png) has no search path, 0.006 % fast path and no mouse.
 NEEDS = {"walls": 0.02, "search path": 0.0015, "fast path": 0.001, "mouse": 0.00007}
 
 

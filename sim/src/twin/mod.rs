@@ -227,7 +227,12 @@ impl Twin<'_, '_> {
         // Acceleration over μ·g, as a 10 ms mean.
         let window = (scene.physics_hz / 100.0).round().max(1.0) as usize;
         let lateral = self.judge.lateral(sample.lateral, window, self.mu_g);
-        let forward = self.judge.forward(sample.forward, window, self.mu_g);
+        // Only the logs plot the forward mean: no work for it otherwise.
+        let forward = if self.events.on() {
+            self.judge.forward(sample.forward, window, self.mu_g)
+        } else {
+            0.0
+        };
         let frame_due = self
             .step_index
             .is_multiple_of((scene.physics_hz as u64 / 100).max(1));
