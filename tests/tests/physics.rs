@@ -41,15 +41,23 @@ fn steady_circles_follow_the_kinematic_radius_below_half_the_grip() {
 }
 
 #[test]
-fn sliding_on_a_circle_begins_near_mu_g() {
-    let s = physics_checks::lateral_slip(&robot());
+fn sliding_on_a_circle_begins_where_the_turn_unloads_the_inner_wheel() {
+    let r = robot();
+    let s = physics_checks::lateral_slip(&r);
+    // The rigid-body formula, written out here: 2 mm ahead of the axle,
+    // the front skid 45 mm ahead: 43/45 of the weight on the wheels; the
+    // inner one loses m·a·h/b.
+    let share = 1.0 - r.com_ahead_mm / r.skids_mm[0].0;
+    let formula = share / (1.0 + 2.0 * r.tyre_mu * r.com_height_mm / r.track_mm);
+    assert!((s.predicted_mu_g - formula).abs() < 1e-12);
     assert!(
-        (s.onset_mu_g - 1.0).abs() <= 0.1,
-        "onset at {:.3} μ·g",
+        (s.onset_mu_g - formula).abs() <= 0.05,
+        "onset at {:.3} μ·g, rigid body {formula:.3}",
         s.onset_mu_g
     );
-    // It cannot exceed what the wheels' share of the weight allows.
-    assert!(s.onset_mu_g <= s.predicted_mu_g + 0.01);
+    // Without weight transfer both wheels would hold to the wheels' share
+    // of the weight (0.956 μ·g): the turn must slide well before.
+    assert!(s.onset_mu_g < share - 0.15, "onset at {:.3} μ·g", s.onset_mu_g);
 }
 
 #[test]
@@ -57,11 +65,17 @@ fn a_launch_below_the_grip_holds_and_one_above_spins_the_wheels() {
     let r = robot();
     let gentle = physics_checks::launch(&r, 0.5);
     assert!(!gentle.slipped, "{gentle:?}");
-    assert!((gentle.body_mu_g - 0.5).abs() < 0.05, "{gentle:?}");
+    assert!((gentle.mean_mu_g - 0.5).abs() < 0.05, "{gentle:?}");
     let hard = physics_checks::launch(&r, 1.3);
     assert!(hard.slipped, "{hard:?}");
-    // The body gets what the tyres can give, not what was commanded.
-    assert!(hard.body_mu_g < r.wheel_load_share, "{hard:?}");
+    // The body gets what the tyres can give, not what was commanded: the
+    // back skid takes m·(a·h − g·x_c)/|x_b| off the wheels and drags.
+    let (mu, k) = (r.tyre_mu, (r.tyre_mu + r.skid_mu) / r.skids_mm[1].0.abs());
+    let limit = (mu + k * r.com_ahead_mm) / (1.0 + k * r.com_height_mm) / mu;
+    assert!((hard.limit_mu_g - limit).abs() < 1e-12);
+    assert!((hard.body_mu_g - limit).abs() <= 0.05, "{hard:?}, limit {limit:.3}");
+    // Without weight transfer the tyres would give 0.95 μ·g.
+    assert!(hard.body_mu_g < 0.85, "{hard:?}");
 }
 
 #[test]

@@ -87,10 +87,11 @@ fn an_impossible_robot_value_is_named_with_what_was_expected() {
         ("mass_kg: 0.40", "mass_kg: -1.0", "mass_kg"),
         ("tyre_mu: 0.7", "tyre_mu: 0.0", "tyre_mu"),
         ("fast_accel: 4000", "fast_accel: 12000", "firmware"),
+        ("com_height_mm: 22.0", "com_height_mm: -3.0", "com_height_mm"),
         (
-            "wheel_load_share: 0.95",
-            "wheel_load_share: 1.5",
-            "wheel_load_share",
+            "skids_mm: [(45.0, 0.0), (-40.0, 0.0)]",
+            "skids_mm: [(-40.0, 0.0)]",
+            "skids_mm",
         ),
     ] {
         assert!(ROBOT.contains(from), "{from}");

@@ -32,10 +32,12 @@ pub struct Robot {
     pub wheel_radius_mm: f64,
     /// Distance between the two tyres' contact lines, mm.
     pub track_mm: f64,
-    /// Share of the weight on the two wheels; the skids carry the rest.
-    pub wheel_load_share: f64,
-    /// Skid contact points in the body frame, mm (they share the rest of
-    /// the weight equally).
+    /// Height of the centre of mass above the floor, mm: acceleration,
+    /// braking and turns move the load between the wheels and skids by it.
+    pub com_height_mm: f64,
+    /// Skid contact points in the body frame, mm: at most one ahead of the
+    /// axle and one behind it. The mouse rests on its wheels and the skid
+    /// on the side its centre of mass (or its acceleration) tips it to.
     pub skids_mm: Vec<(f64, f64)>,
     /// Tyre–floor friction coefficient (thesis: μ ≈ 0.7).
     pub tyre_mu: f64,
@@ -161,11 +163,6 @@ impl Robot {
         self.motor.step_angle_deg.to_radians() * self.wheel_radius_mm / 1000.0
     }
 
-    /// Normal load on one wheel, N.
-    pub fn wheel_load_n(&self) -> f64 {
-        self.mass_kg * G * self.wheel_load_share / 2.0
-    }
-
     /// Where the front sensor (U3) is in its cell when the mouse rests at
     /// the cell's centre: the wall distance it then reads, mm.
     fn front_stop_mm(&self, cell_mm: f64, wall_mm: f64) -> f64 {
@@ -268,16 +265,32 @@ impl Robot {
         at_least_zero("skid_mu", self.skid_mu)?;
         at_least_zero("tyre_damping_n_s_m", self.tyre_damping_n_s_m)?;
         at_least_zero("damping_mn_m_s", self.motor.damping_mn_m_s)?;
-        at_least_zero("com_ahead_mm", self.com_ahead_mm.abs())
+        at_least_zero("com_ahead_mm", self.com_ahead_mm.abs())?;
+        at_least_zero("com_height_mm", self.com_height_mm)
     }
 
-    /// The body: its load share and skids, outline, motor curve, clocks.
+    /// The body: its skids, outline, motor curve, clocks.
     fn check_body(&self) -> Result<(), (&'static str, String)> {
-        if !(self.wheel_load_share > 0.0 && self.wheel_load_share <= 1.0) {
-            return Err(("wheel_load_share", "a share in (0, 1]".into()));
+        let (ahead, behind) = (
+            self.skids_mm.iter().filter(|s| s.0 > 0.0).count(),
+            self.skids_mm.iter().filter(|s| s.0 < 0.0).count(),
+        );
+        if ahead > 1 || behind > 1 || ahead + behind != self.skids_mm.len() {
+            return Err((
+                "skids_mm",
+                "at most one skid ahead of the axle and one behind it, none on it".into(),
+            ));
         }
-        if self.wheel_load_share < 1.0 && self.skids_mm.is_empty() {
-            return Err(("skids_mm", "a skid to carry the rest of the weight".into()));
+        if self.com_ahead_mm != 0.0
+            && !self
+                .skids_mm
+                .iter()
+                .any(|s| s.0.signum() == self.com_ahead_mm.signum() && s.0.abs() > self.com_ahead_mm.abs())
+        {
+            return Err((
+                "skids_mm",
+                "a skid beyond the centre of mass (com_ahead_mm) to carry its share".into(),
+            ));
         }
         if self.outline_mm.len() < 3 || !convex(&self.outline_mm) {
             return Err((

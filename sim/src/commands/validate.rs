@@ -68,14 +68,15 @@ fn print_checks(robot: &Robot, v: &Validation, failures: &[String]) {
         );
     }
     println!(
-        "2. lateral slip on a {:.2} m circle began at {:.3} μ·g (tyre model: {:.3}, the wheels' share of the weight)",
+        "2. lateral slip on a {:.2} m circle began at {:.3} μ·g (rigid-body weight transfer: {:.3}, the inner wheel's friction circle full)",
         v.lateral.radius_m, v.lateral.onset_mu_g, v.lateral.predicted_mu_g
     );
     for l in &v.launches {
         println!(
-            "3. launch at {:.2} μ·g: body {:.3} μ·g, tyres slid {:.1} mm (longest slide {:.0} ms): {}",
+            "3. launch at {:.2} μ·g: body {:.3} μ·g (rigid-body traction limit {:.3}), tyres slid {:.1} mm (longest slide {:.0} ms): {}",
             l.commanded_mu_g,
             l.body_mu_g,
+            l.limit_mu_g,
             l.slid_m * 1000.0,
             l.longest_slide_s * 1000.0,
             if l.slipped { "wheels spin" } else { "no slip" }

@@ -12,6 +12,7 @@ use nalgebra::Vector2;
 
 use crate::log::record::Wheel;
 use crate::mazefile::MazeFile;
+use crate::physics::load::{Loads, Support};
 use crate::physics::stepper::{MotorModel, Rotor};
 use crate::physics::tyre::{self, Brush, Contact, Motion};
 use crate::physics::world::{Pose, World};
@@ -44,10 +45,17 @@ pub struct Mouse {
     half_track: f64,
     inv_mass: f64,
     inv_inertia: f64,
-    wheel_limit: f64,
+    tyre_mu: f64,
+    skid_mu: f64,
     /// Fraction of the tyres' μ the floor gives now (a fault lowers it).
     grip: f64,
-    skids: [((f64, f64), f64); 2],
+    support: Support,
+    /// The skids' contact points, body frame, m.
+    skids: [(f64, f64); 2],
+    /// The centre of mass's acceleration over the last step (forward,
+    /// leftward), m/s²: what moves the load between the contacts.
+    accel: (f64, f64),
+    loads: Loads,
     dt: f64,
     time: f64,
     wheels: [Contact; 2],
@@ -67,12 +75,11 @@ impl Mouse {
     /// The mouse at rest at `pose` in `maze` (None: an open floor), with
     /// physics steps of `dt` seconds.
     pub fn new(maze: Option<&MazeFile>, robot: &Robot, pose: Pose, dt: f64) -> Mouse {
-        let n_skids = robot.skids_mm.len().clamp(1, 2) as f64;
-        let skid_load = robot.mass_kg * crate::robot::G * (1.0 - robot.wheel_load_share) / n_skids;
         let skid = |i: usize| {
-            robot.skids_mm.get(i).map_or(((0.0, 0.0), 0.0), |&(x, y)| {
-                ((x / 1000.0, y / 1000.0), robot.skid_mu * skid_load)
-            })
+            robot
+                .skids_mm
+                .get(i)
+                .map_or((0.0, 0.0), |&(x, y)| (x / 1000.0, y / 1000.0))
         };
         let mut mouse = Mouse {
             world: World::new(maze, robot, pose, dt),
@@ -82,9 +89,13 @@ impl Mouse {
             half_track: robot.track_mm / 2000.0,
             inv_mass: 1.0 / robot.mass_kg,
             inv_inertia: 1.0 / robot.yaw_inertia_kg_m2,
-            wheel_limit: robot.tyre_mu * robot.wheel_load_n(),
+            tyre_mu: robot.tyre_mu,
+            skid_mu: robot.skid_mu,
             grip: 1.0,
+            support: Support::new(robot),
             skids: [skid(0), skid(1)],
+            accel: (0.0, 0.0),
+            loads: Loads::default(),
             dt,
             time: 0.0,
             wheels: [EMPTY; 2],
@@ -141,6 +152,7 @@ impl Mouse {
         for b in &mut self.brushes {
             b.deflection = Vector2::zeros();
         }
+        self.accel = (0.0, 0.0);
         self.time = t_s;
         self.prepare();
     }
@@ -155,8 +167,14 @@ impl Mouse {
         self.pose
     }
 
-    /// The contacts at the body's pose, read from rapier; friction
-    /// impulses reset.
+    /// The normal loads on the wheels and skids in the step under way.
+    pub fn loads(&self) -> Loads {
+        self.loads
+    }
+
+    /// The contacts at the body's pose, read from rapier, with the loads
+    /// the last step's acceleration leaves on them; friction impulses
+    /// reset.
     fn prepare(&mut self) {
         let pose = self.world.pose();
         self.pose = pose;
@@ -173,18 +191,20 @@ impl Mouse {
             let (wx, wy) = pose.apply(b);
             Vector2::new(wx - com.0, wy - com.1)
         };
-        let wheel = |side: f64| Contact {
+        self.loads = self.support.loads(self.accel.0, self.accel.1);
+        let wheel = |side: f64, load: f64| Contact {
             offset: offset((0.0, side * self.half_track)),
             roll,
-            limit: self.wheel_limit * self.grip,
+            limit: self.tyre_mu * load * self.grip,
         };
-        let skid = |(at, limit): ((f64, f64), f64)| Contact {
+        let skid = |at: (f64, f64), load: f64| Contact {
             offset: offset(at),
             roll,
-            limit,
+            limit: self.skid_mu * load,
         };
-        self.wheels = [wheel(1.0), wheel(-1.0)];
-        self.skid_points = [skid(self.skids[0]), skid(self.skids[1])];
+        let l = self.loads;
+        self.wheels = [wheel(1.0, l.wheels[0]), wheel(-1.0, l.wheels[1])];
+        self.skid_points = [skid(self.skids[0], l.skids[0]), skid(self.skids[1], l.skids[1])];
         self.impulse = [Vector2::zeros(); 4];
         self.slip = [0.0; 2];
         self.slid = [0.0; 2];
@@ -249,17 +269,18 @@ impl Mouse {
         self.world.push((linear.x, linear.y), angular);
         self.world.step();
         let (slip, slid) = (self.slip, self.slid);
+        let ((nvx, nvy), _) = self.world.velocity();
+        let heading = self.world.pose().heading;
+        let (s, c) = heading.sin_cos();
+        let (ax, ay) = ((nvx - vx) / self.dt, (nvy - vy) / self.dt);
+        let (forward, lateral) = (c * ax + s * ay, -s * ax + c * ay);
+        self.accel = (forward, lateral);
         self.prepare();
-        let (s, c) = self.pose.heading.sin_cos();
-        let (ax, ay) = (
-            (self.velocity.x - vx) / self.dt,
-            (self.velocity.y - vy) / self.dt,
-        );
         StepSample {
             slip,
             slid,
-            lateral: -s * ax + c * ay,
-            forward: c * ax + s * ay,
+            lateral,
+            forward,
         }
     }
 }

@@ -6,9 +6,14 @@
 //!    against the kinematic `R = (b/2)(v_R + v_L)/(v_R − v_L)`, within 2 %
 //!    while `v²/R < 0.5·μ·g`; printed beside thesis table 4.4.
 //! 2. Lateral slip: on a circle of fixed kinematic radius, speeding up
-//!    slowly, sliding begins near `v²/R = μ·g`.
-//! 3. Longitudinal slip: an acceleration below μ·g moves the body with the
-//!    wheels; one above it spins them.
+//!    slowly, sliding begins where the rigid-body weight transfer says the
+//!    inner wheel's friction circle fills: `v²/R = μ·g·s₀ / (1 + 2μh/b)`
+//!    (`s₀` the wheels' share of the weight at rest, `h` the centre of
+//!    mass's height, `b` the track), within 0.05 μ·g.
+//! 3. Longitudinal slip: an acceleration well below the rigid-body
+//!    traction limit ([`traction_limit_mu_g`]) moves the body with the
+//!    wheels; one well above it spins them, and the body then accelerates
+//!    at the limit, within 0.05 μ·g.
 //! 4. Lost steps: a step train accelerating beyond the motor's torque loses
 //!    steps; the firmware's own tables lose none.
 
@@ -22,10 +27,65 @@ use crate::robot::{G, Robot};
 /// Physics rate of the checks, steps/s (the scenes' default).
 const PHYSICS_HZ: f64 = 1000.0;
 
-/// Launches up to this share of μ·g must hold: the wheels' share of the
-/// weight (0.95) less the full-step torque ripple, which makes the tyres
-/// slide now and then from about 0.7 μ·g (see docs/physics.md).
-const HOLDS_MU_G: f64 = 0.6;
+/// Launches up to the traction limit less this share of μ·g must hold:
+/// the full-step torque ripple makes the tyres slide now and then a little
+/// below the limit (see docs/physics.md).
+const HOLDS_BELOW_MU_G: f64 = 0.15;
+
+/// How far (in μ·g) a slip onset or a spinning launch's acceleration may
+/// lie from the rigid-body formula.
+const FORMULA_MU_G: f64 = 0.05;
+
+/// The wheels' share of the weight at rest: the rest is on the skid on
+/// the side of the centre of mass, `x_c / x_skid` of it.
+pub fn rest_wheel_share(robot: &Robot) -> f64 {
+    let xc = robot.com_ahead_mm;
+    robot
+        .skids_mm
+        .iter()
+        .find(|s| xc != 0.0 && s.0.signum() == xc.signum())
+        .map_or(1.0, |s| 1.0 - xc / s.0)
+}
+
+/// Where a steady turn's inner tyre begins to slide, over μ·g: each wheel
+/// pushes half of `m·a_y`, and the inner one carries
+/// `N_w/2 − m·a_y·h/b`, so `a_y = μ·g·s₀ / (1 + 2μh/b)`.
+pub fn circle_onset_mu_g(robot: &Robot) -> f64 {
+    rest_wheel_share(robot) / (1.0 + 2.0 * robot.tyre_mu * robot.com_height_mm / robot.track_mm)
+}
+
+/// The largest forward acceleration the tyres give, over μ·g: the tyres
+/// push μ·N_w while the loaded skid drags μ_s·N_skid, and pitch moves the
+/// load to the back skid (`N_b·|x_b| = m·(a·h − g·x_c)`) or off the front
+/// one (`N_f·x_f = m·(g·x_c − a·h)`). Solved for `a`.
+pub fn traction_limit_mu_g(robot: &Robot) -> f64 {
+    let (mu, mus) = (robot.tyre_mu, robot.skid_mu);
+    let (xc, h) = (robot.com_ahead_mm, robot.com_height_mm);
+    let skid = |back: bool| {
+        robot
+            .skids_mm
+            .iter()
+            .find(|s| (s.0 < 0.0) == back)
+            .map(|s| s.0)
+    };
+    // Tipped back: a = μg − (μ + μs)(a·h − g·xc)/|xb|.
+    let back = skid(true).map(|xb| {
+        let k = (mu + mus) / xb.abs();
+        G * (mu + k * xc) / (1.0 + k * h)
+    });
+    // Still on the front skid: a = μg − (μ + μs)(g·xc − a·h)/xf.
+    let front = skid(false).map(|xf| {
+        let k = (mu + mus) / xf;
+        G * (mu - k * xc) / (1.0 - k * h)
+    });
+    let a = match (back, front) {
+        (Some(a), _) if a * h >= G * xc => a,
+        (_, Some(a)) if a * h <= G * xc => a,
+        (Some(a), _) | (_, Some(a)) => a,
+        (None, None) => mu * G,
+    };
+    a / (mu * G)
+}
 
 /// A tyre sliding this long without a break (s) has lost its grip. Shorter
 /// slides are the full-step jerk: each step from rest snaps the light rotor
@@ -200,7 +260,8 @@ pub struct SlipOnset {
     pub radius_m: f64,
     /// Centripetal acceleration when the tyres began to slide, over μ·g.
     pub onset_mu_g: f64,
-    /// What the tyre model predicts: the wheels' share of the weight.
+    /// What the rigid-body weight transfer predicts
+    /// ([`circle_onset_mu_g`]).
     pub predicted_mu_g: f64,
 }
 
@@ -236,7 +297,7 @@ pub fn lateral_slip(robot: &Robot) -> SlipOnset {
     SlipOnset {
         radius_m: r,
         onset_mu_g: onset,
-        predicted_mu_g: robot.wheel_load_share,
+        predicted_mu_g: circle_onset_mu_g(robot),
     }
 }
 
@@ -251,8 +312,13 @@ pub struct Launch {
     pub slid_m: f64,
     /// Longest unbroken slide, s.
     pub longest_slide_s: f64,
-    /// Body acceleration reached (mean over the launch) over μ·g.
+    /// Body acceleration over the whole launch (its speed at the end over
+    /// the time), over μ·g.
+    pub mean_mu_g: f64,
+    /// Body acceleration over the launch's last 0.1 s, over μ·g.
     pub body_mu_g: f64,
+    /// The rigid-body traction limit ([`traction_limit_mu_g`]).
+    pub limit_mu_g: f64,
     /// Whether the wheels slid.
     pub slipped: bool,
 }
@@ -265,7 +331,15 @@ pub fn launch(robot: &Robot, mu_g: f64) -> Launch {
     let mut rig = Rig::new(robot, ramp(beta, 1e9, 0.0), ramp(beta, 1e9, 0.0));
     let (mut peak, mut slid): (f64, f64) = (0.0, 0.0);
     let (mut run, mut longest): (f64, f64) = (0.0, 0.0);
+    let speed = |rig: &Rig| {
+        let ((vx, vy), _) = rig.mouse.world.velocity();
+        vx.hypot(vy)
+    };
+    let mut early = None;
     while rig.t < 0.15 {
+        if early.is_none() && rig.t >= 0.05 - 1e-9 {
+            early = Some((rig.t, speed(&rig)));
+        }
         let s = rig.step();
         peak = peak.max(s.slip[0].max(s.slip[1]));
         slid += (s.slid[0] + s.slid[1]) / 2.0;
@@ -276,13 +350,15 @@ pub fn launch(robot: &Robot, mu_g: f64) -> Launch {
         };
         longest = longest.max(run);
     }
-    let ((vx, vy), _) = rig.mouse.world.velocity();
+    let (t0, v0) = early.unwrap_or((0.0, 0.0));
     Launch {
         commanded_mu_g: mu_g,
         peak_slip_m_s: peak,
         slid_m: slid,
         longest_slide_s: longest,
-        body_mu_g: (vx * vx + vy * vy).sqrt() / rig.t / (robot.tyre_mu * G),
+        mean_mu_g: speed(&rig) / rig.t / (robot.tyre_mu * G),
+        body_mu_g: (speed(&rig) - v0) / (rig.t - t0) / (robot.tyre_mu * G),
+        limit_mu_g: traction_limit_mu_g(robot),
         slipped: longest >= SLIDING_S,
     }
 }
@@ -467,21 +543,28 @@ impl Validation {
                 ));
             }
         }
-        if (self.lateral.onset_mu_g - 1.0).abs() > 0.1 || self.lateral.onset_mu_g.is_nan() {
+        let onset = &self.lateral;
+        if !((onset.onset_mu_g - onset.predicted_mu_g).abs() <= FORMULA_MU_G) {
             out.push(format!(
-                "lateral slip began at {:.3} μ·g, not within 10 % of μ·g",
-                self.lateral.onset_mu_g
+                "lateral slip began at {:.3} μ·g, not within {FORMULA_MU_G} of the rigid-body {:.3}",
+                onset.onset_mu_g, onset.predicted_mu_g
             ));
         }
         for l in &self.launches {
-            let must_hold = l.commanded_mu_g <= HOLDS_MU_G;
-            let must_spin = l.commanded_mu_g > 1.0;
+            let must_hold = l.commanded_mu_g <= l.limit_mu_g - HOLDS_BELOW_MU_G;
+            let must_spin = l.commanded_mu_g >= l.limit_mu_g + 0.2;
             if (must_hold && l.slipped) || (must_spin && !l.slipped) {
                 out.push(format!(
                     "launch at {:.2} μ·g: wheels {} (peak slip {:.4} m/s)",
                     l.commanded_mu_g,
                     if l.slipped { "slipped" } else { "held" },
                     l.peak_slip_m_s
+                ));
+            }
+            if must_spin && !((l.body_mu_g - l.limit_mu_g).abs() <= FORMULA_MU_G) {
+                out.push(format!(
+                    "launch at {:.2} μ·g: the body reached {:.3} μ·g, not within {FORMULA_MU_G} of the rigid-body traction limit {:.3}",
+                    l.commanded_mu_g, l.body_mu_g, l.limit_mu_g
                 ));
             }
         }
