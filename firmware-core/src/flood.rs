@@ -7,6 +7,7 @@
 //! firmware inside the LM3S615's 8 KiB.
 
 use crate::maze::{Cell, CellSet, Dir, MAX_CELLS, MAX_SIDE, Maze, Rel, Side};
+use crate::work::Work;
 
 /// The step value of a cell the flood did not reach.
 pub const UNREACHABLE: u16 = u16::MAX;
@@ -21,11 +22,22 @@ pub enum Unknown {
     Wall,
 }
 
-/// Steps from every cell to the nearest source of the last flood.
-#[derive(Clone, PartialEq, Eq)]
+/// Steps from every cell to the nearest source of the last flood, and
+/// the work its fills have cost.
+#[derive(Clone)]
 pub struct StepMap {
     steps: [u16; MAX_CELLS],
+    work: Work,
 }
+
+impl PartialEq for StepMap {
+    /// Maps are equal when their steps are (whatever they cost).
+    fn eq(&self, other: &StepMap) -> bool {
+        self.steps == other.steps
+    }
+}
+
+impl Eq for StepMap {}
 
 impl Default for StepMap {
     fn default() -> Self {
@@ -38,7 +50,22 @@ impl StepMap {
     pub const fn new() -> StepMap {
         StepMap {
             steps: [UNREACHABLE; MAX_CELLS],
+            work: Work {
+                rows: 0,
+                cells: 0,
+                straights: 0,
+            },
         }
+    }
+
+    /// The work this map's fills (and the planners writing it) have cost.
+    pub fn work(&self) -> Work {
+        self.work
+    }
+
+    /// Counts planner work done on this map.
+    pub(crate) fn count(&mut self, work: Work) {
+        self.work.add(work);
     }
 
     /// Steps from `cell` to the nearest source ([`UNREACHABLE`] if none).
@@ -99,10 +126,17 @@ impl StepMap {
             seen.set_row(y, frontier.row(y) | blocked.row(y));
         }
         let mut step: u16 = 0;
+        let mut work = Work {
+            rows: 0,
+            cells: (w * h) as u32,
+            straights: 0,
+        };
         while !frontier.is_empty() {
             for cell in frontier.iter() {
                 self.steps[cell.index()] = step;
+                work.cells += 1;
             }
+            work.rows += h as u32;
             let mut next = CellSet::new();
             for y in 0..h {
                 let cur = frontier.row(y);
@@ -120,6 +154,7 @@ impl StepMap {
             frontier = next;
             step += 1;
         }
+        self.work.add(work);
     }
 
     /// The direction, relative to `heading`, of the neighbour of `cell`

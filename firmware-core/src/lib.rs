@@ -17,6 +17,7 @@
 //!   of steps, the motion queue.
 //! - [`run`]: the run state machine (search, fast runs, the way home, the
 //!   touch), the moves' geometry and the sensing.
+//! - [`work`]: the main loop's work counter (the twin's MCU time).
 //! - [`mock`]: a mock board for tests and examples.
 #![no_std]
 #![forbid(unsafe_code)]
@@ -30,6 +31,7 @@ pub mod maze;
 pub mod mock;
 pub mod motion;
 pub mod run;
+pub mod work;
 
 pub use board::Board;
 pub use brain::{
@@ -41,7 +43,8 @@ pub use flood::{StepMap, UNREACHABLE, Unknown};
 pub use maze::{Cell, CellSet, Dir, MAX_SIDE, Maze, Rel, Side};
 pub use motion::accel::AccelTable;
 pub use motion::motor::Motor;
-pub use run::{Firmware, RunState};
+pub use run::{Firmware, RunState, Timing};
+pub use work::Work;
 
 #[cfg(test)]
 mod tests {

@@ -228,3 +228,49 @@ fn every_turn_of_the_default_run_is_measured_logged_and_clear_of_the_walls() {
     measured.as_object_mut().unwrap().remove("turns");
     assert_eq!(serde_json::to_value(&plain).unwrap(), measured);
 }
+
+#[test]
+fn the_main_loop_takes_mcu_time_and_a_slow_one_misses_its_deadlines() {
+    let loaded = scene::builtin();
+    let r = twin::run(&loaded).unwrap();
+    // The shipped model: the time plan of a 16 × 16 maze takes
+    // milliseconds; every decision is released before its motion runs out.
+    assert_eq!(r.mcu.stalls, 0);
+    assert!(r.mcu.passes >= 50, "{:?}", r.mcu);
+    assert!(r.mcu.longest_pass_ms > 5.0, "{:?}", r.mcu);
+    let margin = r.mcu.smallest_margin_ms.expect("releases to moving motors");
+    assert!(margin > 5.0, "{:?}", r.mcu);
+    // The same firmware on an MCU a hundred times slower (0.5 MHz): a search
+    // decision then takes longer than the eight steps it has.
+    let mut slow = scene::builtin();
+    let m = &mut slow.robot.mcu;
+    for c in [
+        &mut m.cycles_per_row,
+        &mut m.cycles_per_cell,
+        &mut m.cycles_per_straight,
+        &mut m.cycles_per_pass,
+    ] {
+        *c *= 100;
+    }
+    slow.scene.time_limit_s = 20.0;
+    let s = twin::run(&slow).unwrap();
+    assert!(s.mcu.stalls > 0, "{:?}", s.mcu);
+    assert!(s.mcu.longest_pass_ms > 40.0, "{:?}", s.mcu);
+    // Each stall stops the mouse dead: in the same 20 s it drives less.
+    let travelled = |rep: &twin::TwinReport| {
+        let t = &rep.trajectory;
+        t.windows(2)
+            .map(|w| (w[1].x - w[0].x).hypot(w[1].y - w[0].y))
+            .sum::<f64>()
+    };
+    let mut quick = scene::builtin();
+    quick.scene.time_limit_s = 20.0;
+    let q = twin::run(&quick).unwrap();
+    assert_eq!(q.mcu.stalls, 0);
+    assert!(
+        travelled(&s) < travelled(&q),
+        "{} m against {} m",
+        travelled(&s),
+        travelled(&q)
+    );
+}

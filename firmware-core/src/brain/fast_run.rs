@@ -8,6 +8,7 @@
 use super::{Brain, Move, RouteKind};
 use crate::flood::{StepMap, UNREACHABLE, Unknown};
 use crate::maze::{Cell, CellSet, Dir, Maze, Rel, Side};
+use crate::work::Work;
 
 /// The motion limits a time-cost plan assumes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -57,6 +58,13 @@ impl MotionLimits {
             .max(1)
     }
 }
+
+/// One straight's time evaluated.
+const STRAIGHT: Work = Work {
+    rows: 0,
+    cells: 0,
+    straights: 1,
+};
 
 fn passable(maze: &Maze, cell: Cell, dir: Dir) -> bool {
     maze.side(cell, dir) == Side::Open
@@ -131,8 +139,13 @@ impl TimePlan<'_> {
         let unit = unit_us(maze, limits);
         let ms = |us: u64| us.div_ceil(unit).min(UNREACHABLE as u64 - 1) as u16;
         let turn = ms(limits.turn_us());
+        let states = 2 * (maze.width() * maze.height()) as u32;
         loop {
             // The cheapest state not yet final (O(V) scan: no heap).
+            self.horizontal.count(Work {
+                cells: states,
+                ..Work::default()
+            });
             let mut best: Option<(u16, Cell, bool)> = None;
             for c in maze.cells() {
                 for (vertical, done) in [(false, &done_h), (true, &done_v)] {
@@ -168,6 +181,7 @@ impl TimePlan<'_> {
                         break;
                     };
                     at = prev;
+                    self.horizontal.count(STRAIGHT);
                     let total = cost as u32 + extra as u32 + ms(limits.straight_us(k)) as u32;
                     let total = total.min(UNREACHABLE as u32 - 1) as u16;
                     let map = self.axis_mut(!vertical);
@@ -200,7 +214,7 @@ impl TimePlan<'_> {
     /// The next move of the plan from `cell` with `heading`: the straight
     /// (after a turn, if any) that leads along the cheapest way to the goal.
     fn next(
-        &self,
+        &mut self,
         maze: &Maze,
         goals: &CellSet,
         limits: &MotionLimits,
@@ -232,6 +246,7 @@ impl TimePlan<'_> {
                         c => c as u32 + turn,
                     }
                 };
+                self.horizontal.count(STRAIGHT);
                 let total = rest + ms(limits.straight_us(k as u32)) as u32;
                 if best.is_none_or(|b| total < b.0) {
                     best = Some((
@@ -274,7 +289,7 @@ impl Brain {
         let mv = match kind {
             RouteKind::FewestCells => next_fewest(&self.map, &self.maze, self.pos, self.heading)?,
             RouteKind::LeastTime => {
-                let plan = TimePlan {
+                let mut plan = TimePlan {
                     horizontal: &mut self.map,
                     vertical: &mut self.aux,
                 };

@@ -26,6 +26,7 @@ pub use lost::{LOST_CONFLICTS, RECENT};
 pub use strategy::Strategy;
 
 use crate::flood::{StepMap, Unknown};
+use crate::work::Work;
 use crate::maze::{Cell, CellSet, Dir, MAX_CELLS, Maze, Rel, Side, SizeError};
 
 /// Where the search run is.
@@ -264,6 +265,13 @@ impl Brain {
 
     /// The step map of the brain's last flood: steps to the goal while it
     /// searches, to the start on the way home (for a debug port or a
+    /// The work the brain's maps and plans have cost since power-up.
+    pub fn work(&self) -> Work {
+        let mut w = self.map.work();
+        w.add(self.aux.work());
+        w
+    }
+
     /// display; a least-time plan leaves its own costs here).
     pub fn step_map(&self) -> &StepMap {
         &self.map

@@ -100,6 +100,11 @@ impl Drive {
         self.remaining
     }
 
+    /// Whether the motor has stepped since it last came to rest.
+    pub fn moving(&self) -> bool {
+        self.moving
+    }
+
     /// The current leg, if any.
     pub fn leg(&self) -> Option<Leg> {
         self.leg

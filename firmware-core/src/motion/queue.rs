@@ -1,7 +1,9 @@
 //! The queue of motion segments both motors take their legs from: each
 //! motor takes the next segment when its leg ends, so that the wheels stay
 //! paired segment by segment, and a segment leaves the queue once both
-//! have taken it.
+//! have taken it. The main loop pushes segments as it decides and releases
+//! them to the motors when its work is done: a motor never starts motion
+//! the main loop is still deciding.
 
 use super::motor::Leg;
 
@@ -33,6 +35,8 @@ pub(crate) struct MotionQueue {
     slots: [Option<Segment>; QUEUE],
     start: usize,
     len: usize,
+    /// Segments, from the front, the motors may take.
+    released: usize,
     /// Segments each motor has taken from the front.
     taken: [usize; 2],
 }
@@ -44,6 +48,7 @@ impl MotionQueue {
             slots: [None; QUEUE],
             start: 0,
             len: 0,
+            released: 0,
             taken: [0; 2],
         }
     }
@@ -58,9 +63,24 @@ impl MotionQueue {
         Ok(())
     }
 
-    /// The next segment for motor `m` (0 left, 1 right), if queued.
+    /// Lets the motors take every segment pushed so far.
+    pub fn release(&mut self) {
+        self.released = self.len;
+    }
+
+    /// Whether segments were pushed that the motors may not take yet.
+    pub fn held(&self) -> bool {
+        self.released < self.len
+    }
+
+    /// Whether motor `m` has no released segment left to take.
+    pub fn dry(&self, m: usize) -> bool {
+        self.taken[m] >= self.released
+    }
+
+    /// The next released segment for motor `m` (0 left, 1 right).
     pub fn take(&mut self, m: usize) -> Option<Segment> {
-        if self.taken[m] >= self.len {
+        if self.dry(m) {
             return None;
         }
         let seg = self.slots[(self.start + self.taken[m]) % QUEUE];
@@ -68,6 +88,7 @@ impl MotionQueue {
         while self.taken[0] > 0 && self.taken[1] > 0 {
             self.start = (self.start + 1) % QUEUE;
             self.len -= 1;
+            self.released -= 1;
             self.taken[0] -= 1;
             self.taken[1] -= 1;
         }
@@ -77,6 +98,7 @@ impl MotionQueue {
     /// Forgets every segment queued.
     pub fn clear(&mut self) {
         self.len = 0;
+        self.released = 0;
         self.taken = [0; 2];
     }
 

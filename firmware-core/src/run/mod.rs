@@ -23,7 +23,8 @@ use crate::board::{Board, SENSORS};
 use crate::brain::{Brain, Decision, MotionLimits, Move, Outcome, Phase, SearchConfig};
 use crate::config::{Config, FirmwareError, Tables};
 use crate::maze::Rel;
-use crate::motion::motor::Drive;
+use crate::work::Work;
+use crate::motion::motor::{Drive, Motor};
 use crate::motion::queue::{MotionQueue, Segment};
 use moves::{End, Place};
 use sensing::Pending;
@@ -110,6 +111,24 @@ pub struct Firmware<'t> {
     residual_nm: i64,
     facing_out: bool,
     fast_runs_done: u8,
+    timing: Timing,
+    /// A motor ran dry since the last release (one stall is counted once).
+    stalled: bool,
+}
+
+/// How the main loop kept up with the motors.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Timing {
+    /// Times the main loop released decided motion to the motors.
+    pub releases: u32,
+    /// Times a motor ran out of motion while the main loop still owed it
+    /// some (a decision asked for, or decided and not yet released): the
+    /// motor stops where it is and starts again from rest.
+    pub stalls: u32,
+    /// At the last release, the motor nearest the end of its motion and
+    /// the steps it had left (None when both were at rest): the deadline
+    /// margin, in steps.
+    pub slack: Option<(Motor, u32)>,
 }
 
 impl<'t> Firmware<'t> {
@@ -167,6 +186,8 @@ impl<'t> Firmware<'t> {
             residual_nm: 0,
             facing_out: false,
             fast_runs_done: 0,
+            timing: Timing::default(),
+            stalled: false,
         })
     }
 
@@ -193,6 +214,22 @@ impl<'t> Firmware<'t> {
     /// The motion limits the fast-run plan assumes.
     pub fn limits(&self) -> &MotionLimits {
         &self.limits
+    }
+
+    /// How the main loop kept up with the motors.
+    pub fn timing(&self) -> Timing {
+        self.timing
+    }
+
+    /// Whether motion has been decided that the next main-loop pass will
+    /// release: the main loop owes a pass.
+    pub fn pending(&self) -> bool {
+        self.queue.held()
+    }
+
+    /// The main loop's work since power-up (see [`crate::work`]).
+    pub fn work(&self) -> Work {
+        self.brain.work()
     }
 
     /// The start key: the mouse stands at rest at the start cell's centre,
@@ -232,8 +269,14 @@ impl<'t> Firmware<'t> {
         self.decide(hw);
     }
 
-    /// One pass of the main loop: decisions and run transitions.
+    /// One pass of the main loop: the motion the last pass decided is
+    /// released to the motors, then decisions and run transitions (their
+    /// motion waits for the next pass: on the board that is at once, in
+    /// the twin after the work's MCU time).
     pub fn poll<B: Board>(&mut self, hw: &mut B) {
+        if self.queue.held() {
+            self.release(hw);
+        }
         if core::mem::take(&mut self.decide_now) {
             self.decide(hw);
         }

@@ -99,10 +99,31 @@ impl<'t> Firmware<'t> {
                 hw.arm(motor, Some(counts));
             }
             None => {
+                // A motor at speed that runs dry stops dead.
+                let owed = self.queue.held() || self.decide_now;
+                if owed && self.drives[m].moving() && !self.stalled {
+                    self.stalled = true;
+                    self.timing.stalls = self.timing.stalls.saturating_add(1);
+                }
                 self.drives[m].halt();
                 hw.arm(motor, None);
             }
         }
+    }
+
+    /// Releases the motion decided to the motors, noting how close to the
+    /// end of their motion they were.
+    pub(super) fn release<B: Board>(&mut self, hw: &mut B) {
+        let slack = [Motor::Left, Motor::Right]
+            .into_iter()
+            .filter(|&m| self.current[m as usize].is_some() && self.queue.dry(m as usize))
+            .map(|m| (m, self.drives[m as usize].remaining()))
+            .min_by_key(|&(_, steps)| steps);
+        self.queue.release();
+        self.stalled = false;
+        self.timing.releases = self.timing.releases.wrapping_add(1);
+        self.timing.slack = slack;
+        self.kick(hw);
     }
 
     /// Starts idle motors on queued legs.

@@ -47,6 +47,9 @@ fn a_straight_start_drives_half_a_cell_to_the_first_decision() {
     fw.on_sensors(codes(CORRIDOR));
     fw.start(&mut hw);
     assert_eq!(fw.state(), RunState::Search);
+    // The main loop's next pass releases the first move to the motors.
+    assert!(hw.due.iter().all(Option::is_none));
+    fw.poll(&mut hw);
     let mut ticks = 0;
     // Run only the left motor's interrupts up to the first decision.
     while !fw.decide_now && ticks < 10_000 {
@@ -72,6 +75,7 @@ fn walls_are_the_majority_of_the_last_sixteen_samples() {
             fw.on_sensors(sample);
         }
         fw.start(&mut hw);
+        fw.poll(&mut hw);
         let want = if fault {
             (RunState::Done, Some(Outcome::SensorFault))
         } else {
@@ -118,6 +122,7 @@ fn a_move_that_does_not_fit_the_motion_queue_ends_the_run_with_queue_full() {
     let mut hw = MockBoard::new(THESIS.timer_hz);
     fw.on_sensors(codes(CORRIDOR));
     fw.start(&mut hw);
+    fw.poll(&mut hw);
     // The motors have taken the first move; no timer fires, so every move
     // queued now stays queued: a straight cell each.
     let ahead = Move {
@@ -135,4 +140,49 @@ fn a_move_that_does_not_fit_the_motion_queue_ends_the_run_with_queue_full() {
     );
     // The motion already queued still runs out: the motors go on.
     assert!(hw.fire_next(&mut fw));
+}
+
+#[test]
+fn motion_the_main_loop_has_not_released_in_time_is_a_stall() {
+    let tables = Tables::new(&THESIS);
+    let mut fw = corridor_firmware(&tables);
+    let mut hw = MockBoard::new(THESIS.timer_hz);
+    fw.on_sensors(codes(CORRIDOR));
+    fw.start(&mut hw);
+    fw.poll(&mut hw);
+    assert_eq!(fw.timing().releases, 1);
+    assert_eq!(fw.timing().slack, None, "released at rest");
+    // The main loop is busy: the interrupts run the first straight out
+    // while the decision asked for LOOKAHEAD steps before its end waits.
+    while hw.fire_next(&mut fw) {}
+    assert!(fw.decide_now);
+    assert_eq!(fw.timing().stalls, 1);
+    assert!(hw.due.iter().all(Option::is_none), "both motors stopped");
+    // The main loop decides; its next pass releases the move, from rest.
+    fw.poll(&mut hw);
+    assert_eq!(fw.timing().releases, 1);
+    fw.poll(&mut hw);
+    assert_eq!(fw.timing().releases, 2);
+    assert!(hw.due.iter().all(Option::is_some), "both motors going again");
+    assert_eq!(fw.timing().stalls, 1);
+}
+
+#[test]
+fn a_decision_released_in_time_leaves_its_deadline_margin() {
+    let tables = Tables::new(&THESIS);
+    let mut fw = corridor_firmware(&tables);
+    let mut hw = MockBoard::new(THESIS.timer_hz);
+    fw.on_sensors(codes(CORRIDOR));
+    fw.start(&mut hw);
+    fw.poll(&mut hw);
+    while !fw.decide_now {
+        assert!(hw.fire_next(&mut fw));
+    }
+    // Decided at once and released on the next pass: the reference motor
+    // still had (about) LOOKAHEAD steps to go.
+    fw.poll(&mut hw);
+    fw.poll(&mut hw);
+    let (_, steps) = fw.timing().slack.expect("the motors were moving");
+    assert!((LOOKAHEAD - 1..=LOOKAHEAD).contains(&steps), "{steps}");
+    assert_eq!(fw.timing().stalls, 0);
 }

@@ -52,14 +52,48 @@ pub struct Robot {
     pub slip_threshold_m_s: f64,
     /// The two drive motors (identical).
     pub motor: Stepper,
-    /// Timer clock of the motor timers, Hz.
+    /// Timer clock of the motor timers, Hz; the MCU's system clock too.
     pub timer_hz: u32,
+    /// What the MCU's work costs in clock cycles.
+    pub mcu: Mcu,
     /// The five IR sensors and their receivers.
     pub ir: Ir,
     /// The firmware's speed and acceleration choices.
     pub firmware: FirmwareParams,
     /// Largest share of μ·g the firmware's accelerations may use.
     pub grip_margin: f64,
+}
+
+/// The MCU's time model: clock cycles per unit of the work the firmware
+/// counts ([`firmware_core::Work`]), and per interrupt.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Mcu {
+    /// One flood level over one maze row.
+    pub cycles_per_row: u32,
+    /// One cell handled alone (a flood's wall scan or step write, a time
+    /// plan's scan).
+    pub cycles_per_cell: u32,
+    /// One straight's time in a time plan (64-bit divisions and square
+    /// root in software).
+    pub cycles_per_straight: u32,
+    /// A main-loop pass that decides (the brain's sensing, marks and
+    /// strategy, the moves queued), beyond the counted work.
+    pub cycles_per_pass: u32,
+    /// One motor timer interrupt.
+    pub cycles_per_timer_isr: u32,
+    /// One IR interrupt.
+    pub cycles_per_ir_isr: u32,
+}
+
+impl Mcu {
+    /// The cycles `work` takes, with one pass's overhead.
+    pub fn cycles(&self, work: firmware_core::Work) -> u64 {
+        self.cycles_per_pass as u64
+            + work.rows as u64 * self.cycles_per_row as u64
+            + work.cells as u64 * self.cycles_per_cell as u64
+            + work.straights as u64 * self.cycles_per_straight as u64
+    }
 }
 
 /// A stepper motor with its wheel.

@@ -86,6 +86,13 @@ impl Batch {
         if let (Some(a), Some(b)) = (s.mean_search_s, s.mean_fast_s) {
             eprintln!("clean mazes: mean search run {a:.2} s, mean fast run {b:.2} s");
         }
+        eprintln!(
+            "main loop: the longest pass {:.2} ms, smallest deadline margin {}, stalls in {} mazes",
+            s.longest_pass_ms,
+            s.smallest_margin_ms
+                .map_or("-".into(), |m| format!("{m:.2} ms")),
+            s.stalled
+        );
         if let Some(w) = &s.worst_turns {
             print_worst_turns(w);
         }

@@ -140,6 +140,15 @@ fn print_twin(r: &TwinReport) {
             None => "-",
         }
     );
+    let m = &r.mcu;
+    println!(
+        "main loop: {} passes, the longest {:.2} ms, smallest deadline margin {}, {} stalls",
+        m.passes,
+        m.longest_pass_ms,
+        m.smallest_margin_ms
+            .map_or("-".into(), |ms| format!("{ms:.2} ms")),
+        m.stalls
+    );
     let i = &r.injected;
     if r.touches > 0 || *i != Default::default() || r.mislocalised_s.is_some() {
         println!(

@@ -13,6 +13,7 @@ use serde::Serialize;
 
 use crate::mazefile;
 use crate::scene::Loaded;
+use crate::twin::mcu::McuReport;
 use crate::twin::turns::{TurnReport, TurnSummary};
 use crate::twin::{self, Options, RunReport};
 
@@ -105,6 +106,9 @@ pub struct Line {
     pub peak_lateral_mu_g: f64,
     /// Simulated time, s.
     pub maze_time_s: f64,
+    /// How the main loop kept up with the motors: its longest pass, the
+    /// smallest deadline margin, the stalls.
+    pub mcu: McuReport,
     /// The run's turns, summarised (`--turns`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub turns: Option<TurnSummary>,
@@ -142,6 +146,7 @@ pub fn failed(path: String, why: String) -> Line {
         peak_slip_m_s: 0.0,
         peak_lateral_mu_g: 0.0,
         maze_time_s: 0.0,
+        mcu: McuReport::default(),
         turns: None,
         failed_at: None,
     }
@@ -203,6 +208,7 @@ pub fn run_loaded(
             line.peak_slip_m_s = r.peak_slip_m_s;
             line.peak_lateral_mu_g = r.peak_lateral_mu_g;
             line.maze_time_s = r.maze_time_s;
+            line.mcu = r.mcu;
             line.turns = turns.then(|| TurnSummary::of(&r.turns));
             if !line.clean {
                 line.failed_at = r.trajectory.last().map(|p| [p.x, p.y]);
@@ -262,6 +268,12 @@ pub struct Summary {
     pub mean_fast_s: Option<f64>,
     /// Simulated time, s.
     pub simulated_s: f64,
+    /// Mazes in which a motor ran out of motion the main loop owed it.
+    pub stalled: usize,
+    /// The longest main-loop pass of the batch, ms.
+    pub longest_pass_ms: f64,
+    /// The smallest deadline margin of the batch, ms.
+    pub smallest_margin_ms: Option<f64>,
     /// With `--turns`: the worst turns of the batch, each named by its
     /// maze (three a kind: least clearance, largest exit offset, largest
     /// lateral acceleration).
@@ -320,6 +332,11 @@ impl Summary {
         let (mut search, mut fast) = (Vec::new(), Vec::new());
         for l in lines {
             s.simulated_s += l.maze_time_s;
+            s.stalled += (l.mcu.stalls > 0) as usize;
+            s.longest_pass_ms = s.longest_pass_ms.max(l.mcu.longest_pass_ms);
+            if let Some(m) = l.mcu.smallest_margin_ms {
+                s.smallest_margin_ms = Some(s.smallest_margin_ms.map_or(m, |x: f64| x.min(m)));
+            }
             match l.solvable {
                 None => s.errors += 1,
                 Some(false) => {}

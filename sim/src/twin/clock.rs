@@ -1,7 +1,8 @@
 //! The event clock, on the timer clock's ticks (50 MHz on the thesis
 //! board): each motor's compare match fires the firmware's timer interrupt
 //! at exactly the tick it programmed, the IR sample interrupt fires once
-//! per sample period, and the main loop runs after every interrupt.
+//! per sample period, and the main loop runs after an interrupt when it is
+//! free, and when the pass it is busy with ends ([`super::mcu`]).
 //! Physics steps at a fixed rate between them; the rotors are integrated
 //! up to each step pulse so that every pulse lands on its tick.
 
@@ -53,13 +54,14 @@ impl Clock {
 
 impl Twin<'_, '_> {
     /// Fires every interrupt due up to `end`, in tick order: the motors'
-    /// timers, then the IR sample; the main loop after each.
+    /// timers, then the IR sample; then the main loop if it is free.
     pub(super) fn interrupts_until(&mut self, end: u64) {
         loop {
             let next = [
                 self.board.due[0],
                 self.board.due[1],
                 Some(self.clock.next_ir),
+                self.mcu.busy_until,
             ]
             .into_iter()
             .flatten()
@@ -73,6 +75,7 @@ impl Twin<'_, '_> {
                 if self.board.due[motor as usize] == Some(next) {
                     self.board.due[motor as usize] = None;
                     self.fw.on_timer(motor, &mut self.board);
+                    self.mcu.timer_isr(motor, next);
                 }
             }
             if self.clock.next_ir == next {
@@ -83,10 +86,14 @@ impl Twin<'_, '_> {
                     self.events.push(t, Event::Fault(what));
                 }
                 self.fw.on_sensors(readings.map(|r| r.code));
+                self.mcu.ir_isr(next);
                 self.last_ir = readings;
                 self.clock.next_ir += self.clock.ir_ticks;
             }
-            self.fw.poll(&mut self.board);
+            if self.mcu.free(next) {
+                self.fw.poll(&mut self.board);
+                self.mcu.ran(&self.fw, next);
+            }
         }
     }
 }

@@ -14,6 +14,7 @@ pub mod clock;
 pub mod injector;
 pub mod judge;
 pub mod logger;
+pub mod mcu;
 pub mod report;
 pub mod turns;
 pub mod watch;
@@ -36,6 +37,7 @@ use clock::Clock;
 use injector::Injector;
 use judge::Judge;
 use logger::{Events, FrameIn, Logger};
+use mcu::Mcu;
 use turns::Turns;
 use watch::Watch;
 
@@ -124,6 +126,7 @@ pub fn run_with(loaded: &Loaded, mut options: Options) -> Result<TwinReport, Twi
             scene.time_limit_s,
         ),
         judge: Judge::new(file.start, file.goals, pose),
+        mcu: Mcu::new(&robot.mcu, robot.timer_hz as u64),
         turns: options.turns.then(Turns::default),
         logger: Logger::default(),
         events: Events::new(logging),
@@ -177,6 +180,8 @@ struct Twin<'a, 't> {
     /// The sensor noise's random stream (the faults have their own).
     rng: ChaCha8Rng,
     clock: Clock,
+    /// The main loop's time.
+    mcu: Mcu,
     judge: Judge,
     /// The turn measurements, when asked for.
     turns: Option<Turns>,
@@ -195,14 +200,14 @@ struct Twin<'a, 't> {
 }
 
 impl Twin<'_, '_> {
-    /// Power-up: a full vote of IR samples at rest, the start key, the
-    /// main loop once.
+    /// Power-up: a full vote of IR samples at rest, the start key (the
+    /// main loop releases its motion once the key's work is done).
     fn power_up(&mut self) {
         self.last_ir =
             self.board
                 .sample_at_rest(&mut self.fw, &self.ir, &mut self.rng, 0.0, &mut self.events);
         self.fw.start(&mut self.board);
-        self.fw.poll(&mut self.board);
+        self.mcu.ran(&self.fw, self.board.now);
         self.watch.started(&self.fw);
         self.report.trajectory.push(self.start_pose);
     }
@@ -349,9 +354,10 @@ impl Twin<'_, '_> {
             self.board
                 .sample_at_rest(&mut self.fw, &self.ir, &mut self.rng, t, &mut self.events);
         self.clock.next_ir = back + self.clock.ir_ticks;
+        self.mcu.touched();
         self.fw.start(&mut self.board);
         self.watch.touch_begun(&self.fw);
-        self.fw.poll(&mut self.board);
+        self.mcu.ran(&self.fw, back);
         self.judge.touched(t, self.start_pose);
         self.watch.touch_ended(&self.fw);
         if let Some(turns) = &mut self.turns {
@@ -371,6 +377,7 @@ impl Twin<'_, '_> {
         r.injected = self.board.faults.injected().clone();
         r.lost_steps = self.board.mouse.lost_steps();
         r.outcome = self.fw.outcome().map(Outcome::name);
+        r.mcu = self.mcu.report;
         r.known_walls = self.fw.brain().maze().clone();
         let known = self.fw.brain().maze();
         r.map_errors = file

@@ -6,6 +6,7 @@ use serde::Serialize;
 use firmware_core::Outcome;
 
 use super::injector::Injected;
+use super::mcu::McuReport;
 use super::turns::TurnReport;
 use crate::physics::world::Pose;
 
@@ -76,6 +77,8 @@ pub struct TwinReport {
     pub fast_path_followed: Option<bool>,
     /// Why the competition failed, if it did.
     pub failure: Option<String>,
+    /// How the main loop kept up with the motors.
+    pub mcu: McuReport,
     /// Best run score, s.
     pub best_score_s: Option<f64>,
     /// Every turn of every run, when asked for (`--turns`).
@@ -125,6 +128,7 @@ impl TwinReport {
             injected: Injected::default(),
             fast_path_followed: None,
             failure: None,
+            mcu: McuReport::default(),
             best_score_s: None,
             turns: Vec::new(),
             trajectory: Vec::new(),
