@@ -8,7 +8,7 @@
 //! the cell the firmware believes it is entering after every step; the
 //! physics twin (`mousetwin run`) is the same firmware on a rapier board.
 
-use firmware_core::mock::{MockBoard, THESIS, codes};
+use firmware_core::mock::{MockBoard, THESIS};
 use firmware_core::{
     Cell, CellSet, Dir, Firmware, Maze, Rel, RunState, SearchConfig, Side, Strategy, Tables, Walls,
 };
@@ -74,12 +74,17 @@ fn main() {
     let tables = Tables::new(&THESIS);
     let mut fw = Firmware::new(THESIS, &tables, &search).expect("the thesis robot fits");
     let mut hw = MockBoard::new(THESIS.timer_hz);
-    let seen = |fw: &Firmware| codes(walls(&maze, fw.brain().position(), fw.brain().heading()));
-    // A full wall vote at rest, then the start key.
-    for _ in 0..16 {
-        fw.on_sensors(seen(&fw));
-    }
+    // What the receivers detect, at the settings the firmware asked for.
+    let seen = |fw: &Firmware, hw: &MockBoard| {
+        hw.receivers(walls(&maze, fw.brain().position(), fw.brain().heading()))
+    };
+    // The start key, then a full wall vote at rest (the wall levels are
+    // read every other period): 64 periods.
     fw.start(&mut hw);
+    for _ in 0..64 {
+        let detected = seen(&fw, &hw);
+        fw.on_sensors(detected, &mut hw);
+    }
     let mut last = None;
     loop {
         let now = (fw.state(), fw.brain().position(), fw.brain().heading());
@@ -95,14 +100,17 @@ fn main() {
             last = Some(now);
         }
         if !hw.fire_next(&mut fw) {
-            // Nothing moving: the main loop starts what comes next, if anything.
+            // Nothing moving: the main loop decides what comes next, if
+            // anything, and its next pass releases it to the motors.
+            fw.poll(&mut hw);
             fw.poll(&mut hw);
             if hw.due.iter().all(Option::is_none) {
                 break;
             }
             continue;
         }
-        fw.on_sensors(seen(&fw));
+        let detected = seen(&fw, &hw);
+        fw.on_sensors(detected, &mut hw);
         fw.poll(&mut hw);
     }
     let outcome = fw.outcome().map_or("unfinished", |o| o.name());

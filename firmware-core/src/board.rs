@@ -12,7 +12,7 @@
 //! | --- | --- | --- |
 //! | the start key is pressed (and again after the handler's touch) | [`crate::Firmware::start`] | GPIO interrupt of the key |
 //! | a motor's timer reaches the count it was armed with | [`crate::Firmware::on_timer`] | Timer0 / Timer1 compare match |
-//! | the five receivers have been read | [`crate::Firmware::on_sensors`] | the IR modulation timer, once per sample period |
+//! | the five receivers have been read | [`crate::Firmware::on_sensors`] | the IR modulation timer, once per modulation period (1 200 µs), when the receivers' outputs are valid |
 //! | nothing else is pending | [`crate::Firmware::poll`] | the main loop |
 //!
 //! and implements [`Board`]:
@@ -25,10 +25,21 @@
 //!   timer only from its own entry points.
 //! - [`Board::millis`] is the time since power-up in milliseconds (SysTick),
 //!   for the competition's time limit.
+//! - [`Board::ir_settings`] sets up the next modulation period's bursts:
+//!   for each receiver, the setting (carrier detuning and LED drive) its
+//!   LED fires at. On the LM3S615 that is the PWM carrier and the D/A
+//!   drive, programmed before the period begins.
 //!
-//! [`crate::Firmware::on_sensors`] takes the five receivers' codes, in
-//! [`SENSORS`] order, as tables 4.1 and 4.2 of the thesis define them
-//! ([`SIDE_NONE`] … [`FRONT_NEAR`]). The interrupts must not preempt each
+//! The receivers are digital (thesis §1): one burst at one setting tells
+//! whether a wall is nearer than that setting's distance. Setting `k` of a
+//! receiver is bit `k` of its code in table 4.2 ([`SIDE_FAR`] is the side
+//! receivers' setting 0, the near bit of [`SIDE_NEAR`] their setting 1;
+//! [`DIAG_CLOSE`] the diagonals' only one; [`FRONT_WALL`], [`FRONT_EDGE`],
+//! [`FRONT_NEAR`] the front's 0, 1, 2). [`crate::Firmware::on_sensors`]
+//! takes, in [`SENSORS`] order, whether each receiver detected at the
+//! setting the firmware asked for in that period; a full scan of a
+//! receiver's levels takes as many periods as it has settings, and the
+//! firmware chooses the schedule. The interrupts must not preempt each
 //! other (one priority level, as on the thesis board), and the main loop
 //! must run between them so that decisions are taken in time: a decision
 //! is asked for eight steps before the cell edge it is needed at.
@@ -73,4 +84,7 @@ pub trait Board {
     fn arm(&mut self, motor: Motor, counts: Option<u32>);
     /// Milliseconds since power-up.
     fn millis(&self) -> u32;
+    /// The setting each receiver's LED fires at in the next modulation
+    /// period (bit `k` of its code is setting `k`).
+    fn ir_settings(&mut self, settings: [u8; SENSORS]);
 }

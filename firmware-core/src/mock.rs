@@ -59,6 +59,8 @@ pub struct MockBoard {
     pub steps: [i64; 2],
     /// When each motor's timer is due, in ticks since power-up.
     pub due: [Option<u64>; 2],
+    /// The setting each receiver fires at next.
+    pub settings: [u8; SENSORS],
     now: u64,
     ticks_per_ms: u64,
 }
@@ -69,9 +71,17 @@ impl MockBoard {
         MockBoard {
             steps: [0; 2],
             due: [None; 2],
+            settings: [0; SENSORS],
             now: 0,
             ticks_per_ms: (timer_hz as u64 / 1000).max(1),
         }
+    }
+
+    /// What the receivers detect at the settings asked for, with `walls`
+    /// seen as [`codes`] gives them.
+    pub fn receivers(&self, walls: Walls) -> [bool; SENSORS] {
+        let c = codes(walls);
+        core::array::from_fn(|i| c[i] >> self.settings[i] & 1 != 0)
     }
 
     /// Ticks since power-up.
@@ -107,5 +117,9 @@ impl Board for MockBoard {
 
     fn millis(&self) -> u32 {
         (self.now / self.ticks_per_ms) as u32
+    }
+
+    fn ir_settings(&mut self, settings: [u8; SENSORS]) {
+        self.settings = settings;
     }
 }

@@ -217,6 +217,7 @@ impl GridLog<'_, '_> {
                 angle,
                 hit: wall.then_some(half),
                 range: half,
+                setting: 0,
                 code: wall as u8,
             };
         }

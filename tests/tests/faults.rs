@@ -100,7 +100,9 @@ fn a_receiver_stuck_from_power_up_keeps_the_mouse_at_the_start() {
         assert_eq!(r.outcome, Some("sensor fault"), "{sensor}");
         assert!(r.runs.is_empty());
         let (first, last) = (r.trajectory[0], *r.trajectory.last().unwrap());
-        assert!(r.maze_time_s < 0.1, "{sensor}: {} s", r.maze_time_s);
+        // The vote at rest after the key takes 77 ms (64 IR periods), then
+        // the firmware stops at once; the twin watches it to rest.
+        assert!(r.maze_time_s < 0.2, "{sensor}: {} s", r.maze_time_s);
         assert!(
             (first.x - last.x).hypot(first.y - last.y) < 1e-4,
             "{sensor} moved"

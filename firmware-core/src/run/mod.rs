@@ -88,12 +88,27 @@ pub struct Firmware<'t> {
     queue: MotionQueue,
     fast_table: bool,
     place: Place,
+    /// Each receiver's code: its levels read in this period or the last.
     levels: [u8; SENSORS],
     previous: [u8; SENSORS],
-    /// Per wall sensor (left, front, right), one bit per sample (newest
-    /// lowest): a wall seen.
-    seen: [u16; 3],
-    samples: u8,
+    /// Each receiver's levels as last read, however long ago.
+    read: [u8; SENSORS],
+    /// The settings asked for in the period under way, and (as bits) in
+    /// the one before.
+    asked: [u8; SENSORS],
+    fired_before: [u8; SENSORS],
+    /// Modulation periods since power-up (the schedule's phase).
+    periods: u8,
+    /// Per wall sensor (left, front, right), one bit per wall reading
+    /// (newest lowest): a wall seen.
+    seen: [u32; 3],
+    /// Wall readings in each of `seen` (at most [`sensing::VOTE`]).
+    samples: [u8; 3],
+    /// Whether the sensors see the cell the mouse is about to enter (or
+    /// the one it stands in): the vote counts from when they began to.
+    voting: bool,
+    /// The start key was pressed: the vote at rest is being taken.
+    starting: bool,
     /// Left-motor steps issued since power-up (the odometer that times a
     /// sensor change that is still being confirmed).
     odometer: u32,
@@ -172,8 +187,14 @@ impl<'t> Firmware<'t> {
             place: Place::Centre,
             levels: [0; SENSORS],
             previous: [0; SENSORS],
+            read: [0; SENSORS],
+            asked: [0; SENSORS],
+            fired_before: [0; SENSORS],
+            periods: 0,
             seen: [0; 3],
-            samples: 0,
+            samples: [0; 3],
+            voting: true,
+            starting: false,
             odometer: 0,
             pending: None,
             held: [0; 3],
@@ -189,6 +210,12 @@ impl<'t> Firmware<'t> {
             timing: Timing::default(),
             stalled: false,
         })
+    }
+
+    /// The receivers' codes as the firmware reads them now (table 4.2; for
+    /// a debugger or display).
+    pub fn levels(&self) -> [u8; SENSORS] {
+        self.levels
     }
 
     /// The maze brain (for a debugger or display; the firmware owns it).
@@ -233,7 +260,10 @@ impl<'t> Firmware<'t> {
     }
 
     /// The start key: the mouse stands at rest at the start cell's centre,
-    /// facing its open side. Reads the start cell's walls and sets off.
+    /// facing its open side. The motors stop; once the receivers have
+    /// given a full vote at rest ([`sensing::VOTE`] readings of each wall
+    /// level, 77 ms), the main loop reads the start cell's walls and sets
+    /// off.
     ///
     /// Pressed again after the start, it is a touch (thesis §5): the
     /// handler has put the mouse back there, and the firmware goes on with
@@ -242,6 +272,16 @@ impl<'t> Firmware<'t> {
     /// open ahead; when the sensors do not see it so, a receiver is faulty
     /// and the mouse stays put ([`Outcome::SensorFault`]).
     pub fn start<B: Board>(&mut self, hw: &mut B) {
+        self.halt(hw);
+        // What the receivers saw before the key (in the handler's hand)
+        // is not the start cell.
+        self.samples = [0; 3];
+        self.voting = true;
+        self.starting = true;
+    }
+
+    /// The start, once the vote at rest is full: the walls read, then off.
+    fn set_off<B: Board>(&mut self, hw: &mut B) {
         let walls = self.read_walls();
         if !walls.left || !walls.right || walls.front {
             self.halt(hw);
@@ -276,6 +316,13 @@ impl<'t> Firmware<'t> {
     pub fn poll<B: Board>(&mut self, hw: &mut B) {
         if self.queue.held() {
             self.release(hw);
+        }
+        if self.starting {
+            if self.samples.iter().any(|&n| n < sensing::VOTE) {
+                return;
+            }
+            self.starting = false;
+            self.set_off(hw);
         }
         if core::mem::take(&mut self.decide_now) {
             self.decide(hw);

@@ -1,22 +1,28 @@
-//! The five receivers: the wall vote at a decision, posture correction on
-//! straights (§4.1), and position fixes from post edges and the front
-//! wall, each debounced against dropouts and glints.
+//! The five receivers: the schedule of their settings, the wall vote at a
+//! decision, posture correction on straights (§4.1), and position fixes
+//! from post edges and the front wall, each debounced against dropouts and
+//! glints.
 
 use super::Firmware;
+use crate::board::Board;
 use crate::board::{
-    DIAG_CLOSE, FRONT_EDGE, FRONT_NEAR, FRONT_WALL, SENSORS, SIDE_FAR, SIDE_NEAR, SIDE_NONE,
+    DIAG_CLOSE, FRONT_EDGE, FRONT_NEAR, SENSORS, SIDE_FAR, SIDE_NEAR, SIDE_NONE,
 };
 use crate::brain::Walls;
 use crate::motion::motor::Motor;
 
-/// IR samples in a row that must agree before the firmware acts on them:
+/// IR periods in a row that must agree before the firmware acts on them:
 /// the same posture correction, a post's face, the front wall's distance.
 /// A receiver that drops out (or sees a glint) for fewer samples is
 /// ignored.
 pub(super) const DEBOUNCE: u8 = 3;
 
-/// IR samples (at most 16) whose majority gives the walls at a decision.
-pub(super) const VOTE: u8 = 16;
+/// Wall readings (at most 32) whose majority gives the walls at a decision:
+/// those since the side sensors passed the post into the cell about to be
+/// entered (at 200 steps/s about 80 readings, at 0.5 m/s 27), else the
+/// last 32 at rest. A glint or dropouts shorter than half of them do not
+/// change the map.
+pub(super) const VOTE: u8 = 32;
 
 /// A sensor change that fixes the mouse's position once it has held for
 /// [`DEBOUNCE`] samples.
@@ -39,35 +45,90 @@ pub(super) struct Pending {
 }
 
 impl Firmware<'_> {
-    /// The IR sample interrupt: the five receivers' codes (table 4.2).
-    pub fn on_sensors(&mut self, levels: [u8; SENSORS]) {
-        self.previous = core::mem::replace(&mut self.levels, levels);
-        let walls = [
-            levels[0] != SIDE_NONE,
-            levels[2] & FRONT_WALL != 0,
-            levels[4] != SIDE_NONE,
-        ];
-        for (seen, wall) in self.seen.iter_mut().zip(walls) {
-            *seen = *seen << 1 | wall as u16;
+    /// The IR interrupt: whether each receiver detected at the setting
+    /// asked for in this period. The codes are the levels read in this
+    /// period or the last (an older one is not known: not detected); the
+    /// vote takes a wall receiver's reading when its wall level was read.
+    /// Ends by asking for the next period's settings.
+    pub fn on_sensors<B: Board>(&mut self, detected: [bool; SENSORS], hw: &mut B) {
+        let mut levels = [0u8; SENSORS];
+        let mut fired = [0u8; SENSORS];
+        for i in 0..SENSORS {
+            let bit = 1u8 << self.asked[i];
+            fired[i] = bit;
+            if detected[i] {
+                self.read[i] |= bit;
+            } else {
+                self.read[i] &= !bit;
+            }
+            levels[i] = self.read[i] & (bit | self.fired_before[i]);
         }
-        self.samples = self.samples.saturating_add(1).min(VOTE);
+        self.fired_before = fired;
+        self.previous = core::mem::replace(&mut self.levels, levels);
+        let voting = self.sees_next_cell();
+        if voting && !self.voting {
+            self.samples = [0; 3];
+        }
+        self.voting = voting;
+        // The wall levels: the side receivers' far one, the front's wall one.
+        for (k, i) in [(0, 0), (1, 2), (2, 4)] {
+            if voting && fired[i] & 1 != 0 {
+                self.seen[k] = self.seen[k] << 1 | (levels[i] & 1) as u32;
+                self.samples[k] = self.samples[k].saturating_add(1).min(VOTE);
+            }
+        }
         self.align_on_front_wall();
         self.align_on_wall_edges();
         self.confirm_pending();
         self.correct_posture();
+        self.periods = self.periods.wrapping_add(1);
+        self.asked = self.schedule();
+        hw.ir_settings(self.asked);
     }
 
-    /// The walls by the majority of the last [`VOTE`] samples (a tie is a
+    /// The settings for the next period: the side receivers alternate
+    /// their far and near levels (the posture needs both, the vote the
+    /// far one), the diagonals have one, the front alternates its wall
+    /// level with its edge level, or on a straight that stops on the front
+    /// wall with its near level (the stop is timed by it).
+    fn schedule(&self) -> [u8; SENSORS] {
+        let k = self.periods & 1;
+        let front = match (k, self.both(|s| s.align)) {
+            (0, _) => 0,
+            (_, true) => 2,
+            (_, false) => 1,
+        };
+        [k, 0, front, 0, k]
+    }
+
+    /// Whether the wall sensors see the cell about to be entered: at
+    /// rest, or on a straight whose end (the cell edge) is nearer than the
+    /// post the side sensors pass into that cell at.
+    fn sees_next_cell(&self) -> bool {
+        let m = if self.drives[0].remaining() >= self.drives[1].remaining() {
+            0
+        } else {
+            1
+        };
+        match &self.current[m] {
+            None => true,
+            Some(seg) if seg.straight => {
+                self.drives[m].remaining() as u64 * self.cfg.step_nm as u64
+                    <= self.cfg.edge_at_wall_end_um as u64 * 1000
+            }
+            Some(_) => false,
+        }
+    }
+
+    /// The walls by the majority of the vote's wall readings (a tie is a
     /// wall): a receiver that drops out or sees a glint for a moment does
     /// not change the map.
     pub(super) fn read_walls(&self) -> Walls {
-        let n = self.samples.max(1) as u32;
-        let window = if n >= VOTE as u32 {
-            u16::MAX
-        } else {
-            (1u16 << n) - 1
+        let wall = |i: usize| {
+            let n = self.samples[i].max(1) as u32;
+            let window = if n >= 32 { u32::MAX } else { (1u32 << n) - 1 };
+            2 * (self.seen[i] & window).count_ones() >= n
         };
-        let wall = |i: usize| 2 * (self.seen[i] & window).count_ones() >= n;
         Walls {
             left: wall(0),
             front: wall(1),

@@ -2,7 +2,6 @@
 
 extern crate std;
 use super::*;
-use crate::board::SIDE_NONE;
 use crate::brain::{Move, Strategy, Walls};
 use crate::maze::{Cell, CellSet, Dir, Side};
 use crate::mock::{MockBoard, THESIS, codes};
@@ -15,6 +14,22 @@ const CORRIDOR: Walls = Walls {
     front: false,
     right: true,
 };
+
+/// A full wall vote of `walls` at rest: 64 periods, 32 of each level.
+fn sense(fw: &mut Firmware, hw: &mut MockBoard, walls: Walls) {
+    for _ in 0..64 {
+        let detected = hw.receivers(walls);
+        fw.on_sensors(detected, hw);
+    }
+}
+
+/// The start key in `walls`, the vote at rest, and the main loop's pass
+/// that sets off (its motion waits for the next pass).
+fn press_start(fw: &mut Firmware, hw: &mut MockBoard, walls: Walls) {
+    fw.start(hw);
+    sense(fw, hw, walls);
+    fw.poll(hw);
+}
 
 /// The thesis robot's firmware in a 4 × 4 maze with the goal at (0, 3).
 fn corridor_firmware(tables: &Tables) -> Firmware<'_> {
@@ -44,8 +59,7 @@ fn a_straight_start_drives_half_a_cell_to_the_first_decision() {
     let tables = Tables::new(&THESIS);
     let mut fw = corridor_firmware(&tables);
     let mut hw = MockBoard::new(THESIS.timer_hz);
-    fw.on_sensors(codes(CORRIDOR));
-    fw.start(&mut hw);
+    press_start(&mut fw, &mut hw, CORRIDOR);
     assert_eq!(fw.state(), RunState::Search);
     // The main loop's next pass releases the first move to the motors.
     assert!(hw.due.iter().all(Option::is_none));
@@ -61,20 +75,24 @@ fn a_straight_start_drives_half_a_cell_to_the_first_decision() {
 }
 
 #[test]
-fn walls_are_the_majority_of_the_last_sixteen_samples() {
+fn walls_are_the_majority_of_the_last_thirty_two_readings() {
     let tables = Tables::new(&THESIS);
-    for (dropouts, fault) in [(0, false), (8, false), (9, true)] {
+    for (dropouts, fault) in [(0, false), (16, false), (17, true)] {
         let mut fw = corridor_firmware(&tables);
         let mut hw = MockBoard::new(THESIS.timer_hz);
-        // The left receiver drops out in `dropouts` of 16 samples.
-        for k in 0..16 {
-            let mut sample = codes(CORRIDOR);
-            if k < dropouts {
-                sample[0] = SIDE_NONE;
-            }
-            fw.on_sensors(sample);
-        }
+        // The left receiver drops out in `dropouts` of the 32 periods its
+        // far (wall) level is read in (every other one of 64).
         fw.start(&mut hw);
+        let mut dropped = 0;
+        for _ in 0..64 {
+            let mut sample = hw.receivers(CORRIDOR);
+            if hw.settings[0] == 0 && dropped < dropouts {
+                sample[0] = false;
+                dropped += 1;
+            }
+            fw.on_sensors(sample, &mut hw);
+        }
+        fw.poll(&mut hw);
         fw.poll(&mut hw);
         let want = if fault {
             (RunState::Done, Some(Outcome::SensorFault))
@@ -92,8 +110,7 @@ fn the_start_key_during_a_run_is_a_touch_and_the_search_goes_on_from_the_start()
     let tables = Tables::new(&THESIS);
     let mut fw = corridor_firmware(&tables);
     let mut hw = MockBoard::new(THESIS.timer_hz);
-    fw.on_sensors(codes(CORRIDOR));
-    fw.start(&mut hw);
+    press_start(&mut fw, &mut hw, CORRIDOR);
     let mut events = 0;
     while fw.brain().position() == Cell::new(0, 0) && events < 100_000 {
         hw.fire_next(&mut fw);
@@ -103,7 +120,7 @@ fn the_start_key_during_a_run_is_a_touch_and_the_search_goes_on_from_the_start()
     assert_eq!(fw.brain().position(), Cell::new(0, 1));
     // The handler puts it back: at the start, facing north, searching on
     // (the walls of the last cells read are forgotten, see Brain::restart).
-    fw.start(&mut hw);
+    press_start(&mut fw, &mut hw, CORRIDOR);
     assert_eq!(fw.state(), RunState::Search);
     assert_eq!(fw.brain().heading(), Dir::North);
     let maze = fw.brain().maze();
@@ -120,8 +137,7 @@ fn a_move_that_does_not_fit_the_motion_queue_ends_the_run_with_queue_full() {
     let tables = Tables::new(&THESIS);
     let mut fw = corridor_firmware(&tables);
     let mut hw = MockBoard::new(THESIS.timer_hz);
-    fw.on_sensors(codes(CORRIDOR));
-    fw.start(&mut hw);
+    press_start(&mut fw, &mut hw, CORRIDOR);
     fw.poll(&mut hw);
     // The motors have taken the first move; no timer fires, so every move
     // queued now stays queued: a straight cell each.
@@ -147,8 +163,7 @@ fn motion_the_main_loop_has_not_released_in_time_is_a_stall() {
     let tables = Tables::new(&THESIS);
     let mut fw = corridor_firmware(&tables);
     let mut hw = MockBoard::new(THESIS.timer_hz);
-    fw.on_sensors(codes(CORRIDOR));
-    fw.start(&mut hw);
+    press_start(&mut fw, &mut hw, CORRIDOR);
     fw.poll(&mut hw);
     assert_eq!(fw.timing().releases, 1);
     assert_eq!(fw.timing().slack, None, "released at rest");
@@ -172,8 +187,7 @@ fn a_decision_released_in_time_leaves_its_deadline_margin() {
     let tables = Tables::new(&THESIS);
     let mut fw = corridor_firmware(&tables);
     let mut hw = MockBoard::new(THESIS.timer_hz);
-    fw.on_sensors(codes(CORRIDOR));
-    fw.start(&mut hw);
+    press_start(&mut fw, &mut hw, CORRIDOR);
     fw.poll(&mut hw);
     while !fw.decide_now {
         assert!(hw.fire_next(&mut fw));
@@ -185,4 +199,32 @@ fn a_decision_released_in_time_leaves_its_deadline_margin() {
     let (_, steps) = fw.timing().slack.expect("the motors were moving");
     assert!((LOOKAHEAD - 1..=LOOKAHEAD).contains(&steps), "{steps}");
     assert_eq!(fw.timing().stalls, 0);
+}
+
+#[test]
+fn each_period_reads_one_level_of_each_receiver_on_the_firmwares_schedule() {
+    let tables = Tables::new(&THESIS);
+    let mut fw = corridor_firmware(&tables);
+    let mut hw = MockBoard::new(THESIS.timer_hz);
+    let mut asked = std::vec::Vec::new();
+    fw.start(&mut hw);
+    for _ in 0..4 {
+        let detected = hw.receivers(CORRIDOR);
+        fw.on_sensors(detected, &mut hw);
+        asked.push(hw.settings);
+    }
+    // Sides alternate far and near, the front its wall and edge levels.
+    assert_eq!(asked[0], [1, 0, 1, 0, 1]);
+    assert_eq!(asked[1], [0, 0, 0, 0, 0]);
+    assert_eq!(asked[2], asked[0]);
+    // A code holds the levels of this period and the last: both side
+    // levels (the corridor's centred walls, SIDE_NEAR) after two periods.
+    assert_eq!(fw.levels(), codes(CORRIDOR));
+    // A level not read for two periods is not known: the front's near
+    // level was never asked for, so a wall at the stop distance is not
+    // seen until a stopping straight asks for it.
+    let close = [true; SENSORS];
+    fw.on_sensors(close, &mut hw);
+    fw.on_sensors(close, &mut hw);
+    assert_eq!(fw.levels()[2] & crate::board::FRONT_NEAR, 0);
 }

@@ -118,8 +118,12 @@ pub struct Ir {
     /// Standard deviation of the distance the receiver effectively judges,
     /// mm (thesis table 4.1).
     pub noise_mm: f64,
-    /// IR sample period, µs (one modulation period, thesis §1).
+    /// Modulation period, µs (thesis §1): each receiver's LED bursts once
+    /// per period, at the one setting the firmware asked for.
     pub period_us: u32,
+    /// From a burst's start to the IR interrupt that reads the receivers'
+    /// outputs, µs (less than the period).
+    pub latency_us: u32,
     /// U1 to U5 in order: left, front-left, front, front-right, right.
     pub sensors: Vec<Sensor>,
 }
@@ -341,6 +345,12 @@ impl Robot {
         }
         if po.iter().any(|p| p.1.is_nan() || p.1 < 0.0) {
             return Err(("pull_out", "torques of zero or more".into()));
+        }
+        if self.ir.latency_us >= self.ir.period_us {
+            return Err((
+                "latency_us",
+                format!("less than the period ({} µs)", self.ir.period_us),
+            ));
         }
         if self.timer_hz == 0 {
             return Err(("timer_hz", "a clock above 0 Hz".into()));

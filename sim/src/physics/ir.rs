@@ -1,6 +1,7 @@
 //! The five IR sensors: a parry ray cast per emitter against the walls and
-//! posts, a noisy judged distance (thesis table 4.1), and the receiver code
-//! the firmware reads (table 4.2).
+//! posts, a noisy judged distance (thesis table 4.1), and whether the
+//! digital receiver detects at the one setting its LED burst at (a bit of
+//! table 4.2's code).
 
 use rand::Rng;
 use rand_distr::{Distribution, Normal};
@@ -30,8 +31,17 @@ pub struct Reading {
     pub hit: Option<f64>,
     /// The sensor's range, m.
     pub range: f64,
-    /// The receiver code.
+    /// The setting the LED burst at.
+    pub setting: u8,
+    /// The receiver's output: bit `setting` set when it detected.
     pub code: u8,
+}
+
+impl Reading {
+    /// Whether the receiver detected.
+    pub fn detected(&self) -> bool {
+        self.code != 0
+    }
 }
 
 /// The sensor set of a robot.
@@ -79,30 +89,66 @@ impl IrSensors {
         })
     }
 
-    /// Samples all five sensors from `pose`.
-    pub fn sample(&self, world: &World, pose: Pose, rng: &mut impl Rng) -> [Reading; 5] {
+    /// One burst of all five sensors from `pose`, each at its setting
+    /// (a setting the receiver does not have never detects).
+    pub fn sample(
+        &self,
+        world: &World,
+        pose: Pose,
+        settings: [u8; 5],
+        rng: &mut impl Rng,
+    ) -> [Reading; 5] {
         let mut out = [Reading::default(); 5];
-        for ((e, r), (from, dir, range)) in self.emitters.iter().zip(&mut out).zip(self.beams(pose))
-        {
+        let beams = self.emitters.iter().zip(&mut out).zip(self.beams(pose));
+        for (((e, r), (from, dir, range)), setting) in beams.zip(settings) {
             let angle = pose.heading + e.angle;
             let hit = world.ray(from, dir, range);
-            let mut code = 0;
-            if let Some(d) = hit {
-                let judged = d + self.noise.sample(rng);
-                for (k, &t) in e.thresholds.iter().enumerate() {
-                    if judged <= t {
-                        code |= 1 << k;
-                    }
-                }
-            }
+            let threshold = e.thresholds.get(setting as usize);
+            let detected = match (hit, threshold) {
+                (Some(d), Some(&t)) => d + self.noise.sample(rng) <= t,
+                _ => false,
+            };
             *r = Reading {
                 from,
                 angle,
                 hit,
                 range: e.range,
-                code,
+                setting,
+                code: (detected as u8) << setting,
             };
         }
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    use super::*;
+    use crate::physics::world::cell_pose;
+
+    #[test]
+    fn a_receiver_reports_only_the_level_its_led_burst_at() {
+        let loaded = crate::scene::builtin();
+        let mut robot = loaded.robot.clone();
+        robot.ir.noise_mm = 0.0;
+        let file = &loaded.maze;
+        let mut pose = cell_pose(file.start, file.start_heading());
+        // 20 mm right of the centre line: U1 sees the left wall 79 mm off,
+        // between its near (67 mm) and far (110 mm) levels; U5 the right
+        // one 39 mm off, inside both.
+        (pose.x, pose.y) = pose.apply((0.0, -0.020));
+        let world = World::new(Some(file), &robot, pose, 1e-3);
+        let ir = IrSensors::new(&robot.ir, 0.0);
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        let far = ir.sample(&world, pose, [0; 5], &mut rng);
+        let near = ir.sample(&world, pose, [1, 0, 1, 0, 1], &mut rng);
+        assert_eq!((far[0].code, near[0].code), (0b01, 0b00));
+        assert_eq!((far[4].code, near[4].code), (0b01, 0b10));
+        // A setting the receiver does not have never detects.
+        let none = ir.sample(&world, pose, [7; 5], &mut rng);
+        assert!(none.iter().all(|r| !r.detected()));
     }
 }

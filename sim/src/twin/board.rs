@@ -4,12 +4,9 @@
 //! the event clock, and the IR receivers are sampled by ray casts.
 
 use firmware_core::{Board, Firmware, Motor};
-use rand_chacha::ChaCha8Rng;
 
 use super::injector::Injector;
-use super::logger::Events;
-use crate::log::record::Event;
-use crate::physics::ir::{IrSensors, Reading};
+use crate::physics::ir::Reading;
 use crate::physics::mouse::Mouse;
 
 /// The board side: step pulses to the rotors (through the drivers'
@@ -23,6 +20,8 @@ pub(super) struct SimBoard<'m> {
     pub due: [Option<u64>; 2],
     /// The clock, ticks of the timer clock since power-up.
     pub now: u64,
+    /// The setting each receiver's LED bursts at in the next period.
+    pub settings: [u8; 5],
     hz: f64,
     ticks_per_ms: u64,
 }
@@ -35,33 +34,19 @@ impl<'m> SimBoard<'m> {
             faults,
             due: [None; 2],
             now: 0,
+            settings: [0; 5],
             hz: timer_hz as f64,
             ticks_per_ms: (timer_hz / 1000).max(1),
         }
     }
+}
 
-    /// The IR interrupt at rest before the start key (from power-up, or
-    /// while the handler sets the mouse down) at time `t_s`: the firmware
-    /// then has a full vote of samples. Returns the last readings; the
-    /// faults begun go to `events`.
-    pub fn sample_at_rest(
-        &mut self,
-        fw: &mut Firmware,
-        ir: &IrSensors,
-        rng: &mut ChaCha8Rng,
-        t_s: f64,
-        events: &mut Events,
-    ) -> [Reading; 5] {
-        let mut readings = [Reading::default(); 5];
-        for _ in 0..16 {
-            readings = ir.sample(&self.mouse.world, self.mouse.pose(), rng);
-            for what in self.faults.corrupt(t_s, &mut readings) {
-                events.push(t_s, Event::Fault(what));
-            }
-            fw.on_sensors(readings.map(|r| r.code));
-        }
-        readings
+/// `readings` with the codes the firmware reads now (for the logs).
+pub(super) fn with_codes(mut readings: [Reading; 5], fw: &Firmware) -> [Reading; 5] {
+    for (r, code) in readings.iter_mut().zip(fw.levels()) {
+        r.code = code;
     }
+    readings
 }
 
 impl Board for SimBoard<'_> {
@@ -79,5 +64,8 @@ impl Board for SimBoard<'_> {
     }
     fn millis(&self) -> u32 {
         (self.now / self.ticks_per_ms) as u32
+    }
+    fn ir_settings(&mut self, settings: [u8; 5]) {
+        self.settings = settings;
     }
 }

@@ -8,7 +8,7 @@
 
 use firmware_core::Motor;
 
-use super::Twin;
+use super::{Twin, board};
 use crate::log::record::Event;
 
 /// The clock's rates, in ticks, and the next IR sample.
@@ -17,9 +17,11 @@ pub(super) struct Clock {
     pub hz: u64,
     /// Ticks per physics step.
     pub phys_ticks: u64,
-    /// Ticks per IR sample period.
+    /// Ticks per IR modulation period.
     pub ir_ticks: u64,
-    /// When the next IR sample is due.
+    /// Ticks from a burst to the interrupt that reads it.
+    pub latency_ticks: u64,
+    /// When the next IR burst is due.
     pub next_ir: u64,
     /// The competition's time limit.
     pub limit_ticks: u64,
@@ -27,8 +29,14 @@ pub(super) struct Clock {
 
 impl Clock {
     /// The clock of a `timer_hz` board stepping physics at `physics_hz`,
-    /// sampling the IR every `ir_period_us`, for `time_limit_s`.
-    pub fn new(timer_hz: u64, physics_hz: f64, ir_period_us: u64, time_limit_s: f64) -> Clock {
+    /// bursting the IR every `ir_period_us` and reading it `latency_us`
+    /// later, for `time_limit_s`.
+    pub fn new(
+        timer_hz: u64,
+        physics_hz: f64,
+        (ir_period_us, latency_us): (u64, u64),
+        time_limit_s: f64,
+    ) -> Clock {
         let f = timer_hz;
         let dt = 1.0 / physics_hz;
         let ir_ticks = (f * ir_period_us / 1_000_000).max(1);
@@ -36,6 +44,7 @@ impl Clock {
             hz: f,
             phys_ticks: (f as f64 * dt).round().max(1.0) as u64,
             ir_ticks,
+            latency_ticks: (f * latency_us / 1_000_000).min(ir_ticks - 1),
             next_ir: ir_ticks,
             limit_ticks: (time_limit_s * f as f64) as u64,
         }
@@ -54,13 +63,15 @@ impl Clock {
 
 impl Twin<'_, '_> {
     /// Fires every interrupt due up to `end`, in tick order: the motors'
-    /// timers, then the IR sample; then the main loop if it is free.
+    /// timers, then the IR burst and the IR interrupt that reads an
+    /// earlier one; then the main loop if it is free.
     pub(super) fn interrupts_until(&mut self, end: u64) {
         loop {
             let next = [
                 self.board.due[0],
                 self.board.due[1],
                 Some(self.clock.next_ir),
+                self.ir_burst.map(|(at, _)| at),
                 self.mcu.busy_until,
             ]
             .into_iter()
@@ -78,16 +89,25 @@ impl Twin<'_, '_> {
                     self.mcu.timer_isr(motor, next);
                 }
             }
+            if let Some((at, readings)) = self.ir_burst
+                && at == next
+            {
+                self.ir_burst = None;
+                self.fw
+                    .on_sensors(readings.map(|r| r.detected()), &mut self.board);
+                self.mcu.ir_isr(next);
+                self.last_ir = board::with_codes(readings, &self.fw);
+            }
             if self.clock.next_ir == next {
                 let p = self.board.mouse.pose();
-                let mut readings = self.ir.sample(&self.board.mouse.world, p, &mut self.rng);
+                let world = &self.board.mouse.world;
+                let settings = self.board.settings;
+                let mut readings = self.ir.sample(world, p, settings, &mut self.rng);
                 let t = self.clock.secs(next);
                 for what in self.board.faults.corrupt(t, &mut readings) {
                     self.events.push(t, Event::Fault(what));
                 }
-                self.fw.on_sensors(readings.map(|r| r.code));
-                self.mcu.ir_isr(next);
-                self.last_ir = readings;
+                self.ir_burst = Some((next + self.clock.latency_ticks, readings));
                 self.clock.next_ir += self.clock.ir_ticks;
             }
             if self.mcu.free(next) {

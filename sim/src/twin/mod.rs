@@ -122,7 +122,7 @@ pub fn run_with(loaded: &Loaded, mut options: Options) -> Result<TwinReport, Twi
         clock: Clock::new(
             robot.timer_hz as u64,
             scene.physics_hz,
-            robot.ir.period_us as u64,
+            (robot.ir.period_us as u64, robot.ir.latency_us as u64),
             scene.time_limit_s,
         ),
         judge: Judge::new(file.start, file.goals, pose),
@@ -132,6 +132,7 @@ pub fn run_with(loaded: &Loaded, mut options: Options) -> Result<TwinReport, Twi
         events: Events::new(logging),
         report,
         last_ir: [Reading::default(); 5],
+        ir_burst: None,
         start_pose: pose,
         mu_g: robot.tyre_mu * crate::robot::G,
         step_index: 0,
@@ -189,8 +190,11 @@ struct Twin<'a, 't> {
     logger: Logger,
     events: Events,
     report: TwinReport,
-    /// The readings of the last IR sample, for the logs.
+    /// The readings of the last IR period (with the firmware's codes),
+    /// for the logs.
     last_ir: [Reading; 5],
+    /// A burst whose outputs the IR interrupt reads at the tick given.
+    ir_burst: Option<(u64, [Reading; 5])>,
     /// Where the mouse starts, and where the handler sets it down.
     start_pose: Pose,
     /// μ·g, m/s².
@@ -200,12 +204,9 @@ struct Twin<'a, 't> {
 }
 
 impl Twin<'_, '_> {
-    /// Power-up: a full vote of IR samples at rest, the start key (the
-    /// main loop releases its motion once the key's work is done).
+    /// Power-up and the start key: the firmware takes its vote at rest
+    /// from the IR periods that follow, then sets off.
     fn power_up(&mut self) {
-        self.last_ir =
-            self.board
-                .sample_at_rest(&mut self.fw, &self.ir, &mut self.rng, 0.0, &mut self.events);
         self.fw.start(&mut self.board);
         self.mcu.ran(&self.fw, self.board.now);
         self.watch.started(&self.fw);
@@ -335,8 +336,9 @@ impl Twin<'_, '_> {
     }
 
     /// The handler's touch, for `why`, while touches and time are left:
-    /// the mouse back at the start [`TOUCH_S`] later, a full IR vote, the
-    /// start key. Gives `why` back when no touch is left.
+    /// the mouse back at the start [`TOUCH_S`] later and the start key
+    /// (the firmware then takes its vote at rest). Gives `why` back when
+    /// no touch is left.
     fn touch(&mut self, t: f64, why: String) -> Result<(), String> {
         let end = self.board.now;
         let back = end + (TOUCH_S * self.clock.hz as f64) as u64;
@@ -350,9 +352,7 @@ impl Twin<'_, '_> {
         let t = back as f64 / self.clock.hz as f64;
         self.board.mouse.place(self.start_pose, t);
         self.board.due = [None; 2];
-        self.last_ir =
-            self.board
-                .sample_at_rest(&mut self.fw, &self.ir, &mut self.rng, t, &mut self.events);
+        self.ir_burst = None;
         self.clock.next_ir = back + self.clock.ir_ticks;
         self.mcu.touched();
         self.fw.start(&mut self.board);
