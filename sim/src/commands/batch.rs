@@ -86,6 +86,11 @@ impl Batch {
         if let (Some(a), Some(b)) = (s.mean_search_s, s.mean_fast_s) {
             eprintln!("clean mazes: mean search run {a:.2} s, mean fast run {b:.2} s");
         }
+        if let (Some([median, p90]), Some(v)) = (s.over_bound, s.median_search_m_s) {
+            eprintln!(
+                "clean mazes: fast run over its bound median {median:.2}×, p90 {p90:.2}×; median search speed {v:.3} m/s"
+            );
+        }
         eprintln!(
             "main loop: the longest pass {:.2} ms, smallest deadline margin {}, stalls in {} mazes",
             s.longest_pass_ms,

@@ -122,6 +122,13 @@ fn print_twin(r: &TwinReport) {
             run.peak_lateral_mu_g
         );
     }
+    for (run, bound) in r.runs.iter().filter_map(|run| Some((run, run.bound_s?))) {
+        println!(
+            "fast {:.2} s, bound {bound:.2} s, {:.2}× (the least time physics allows on its path)",
+            run.time_s,
+            run.time_s / bound
+        );
+    }
     println!(
         "maze time {:.2} s; search outcome: {}; best score {}",
         r.maze_time_s,

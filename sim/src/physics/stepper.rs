@@ -56,7 +56,7 @@ impl MotorModel {
 
     /// The pull-out torque at `steps_s` (either direction), N·m: the robot
     /// file's curve, linear between its points, flat beyond the last.
-    fn pull_out(&self, steps_s: f64) -> f64 {
+    pub fn pull_out(&self, steps_s: f64) -> f64 {
         let s = steps_s.abs();
         self.pull_out
             .iter()

@@ -70,6 +70,9 @@ pub struct RunLine {
     pub turns: u32,
     /// IEEE score, s.
     pub score_s: f64,
+    /// A fast run's bound: the least time physics allows on its path, s.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bound_s: Option<f64>,
 }
 
 /// One maze's result.
@@ -92,6 +95,8 @@ pub struct Line {
     pub runs: Vec<RunLine>,
     /// Best run score, s.
     pub best_score_s: Option<f64>,
+    /// The last fast run's bound, s (see [`RunLine::bound_s`]).
+    pub bound_s: Option<f64>,
     /// Wall contacts.
     pub contacts: u32,
     /// Steps lost.
@@ -125,6 +130,7 @@ fn run_line(r: &RunReport) -> RunLine {
         cells: r.cells,
         turns: r.turns,
         score_s: r.score_s,
+        bound_s: r.bound_s,
     }
 }
 
@@ -139,6 +145,7 @@ pub fn failed(path: String, why: String) -> Line {
         outcome: None,
         runs: Vec::new(),
         best_score_s: None,
+        bound_s: None,
         contacts: 0,
         lost_steps: 0,
         touches: 0,
@@ -200,6 +207,7 @@ pub fn run_loaded(
             };
             line.outcome = r.outcome;
             line.runs = r.runs.iter().map(run_line).collect();
+            line.bound_s = r.runs.iter().rfind(|r| r.kind == "fast").and_then(|r| r.bound_s);
             line.best_score_s = r.best_score_s;
             line.contacts = r.contacts;
             line.lost_steps = r.lost_steps;
@@ -248,6 +256,13 @@ pub fn failure_kind(failure: &str) -> &'static str {
         )
 }
 
+/// The `q` quantile of `v` (sorted in place; nearest rank).
+fn quantile(v: &mut [f64], q: f64) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let rank = ((q * v.len() as f64).ceil() as usize).clamp(1, v.len());
+    v[rank - 1]
+}
+
 /// What a batch came to.
 #[derive(Clone, Debug, Default, Serialize, PartialEq)]
 pub struct Summary {
@@ -266,6 +281,12 @@ pub struct Summary {
     pub mean_search_s: Option<f64>,
     /// Mean fast-run time of the clean mazes, s.
     pub mean_fast_s: Option<f64>,
+    /// The clean mazes' last fast run over its bound: median and 90th
+    /// percentile.
+    pub over_bound: Option<[f64; 2]>,
+    /// The clean mazes' median search speed (cells × pitch over the
+    /// search run's time), m/s.
+    pub median_search_m_s: Option<f64>,
     /// Simulated time, s.
     pub simulated_s: f64,
     /// Mazes in which a motor ran out of motion the main loop owed it.
@@ -330,6 +351,7 @@ impl Summary {
         };
         let mean = |v: Vec<f64>| (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64);
         let (mut search, mut fast) = (Vec::new(), Vec::new());
+        let (mut ratios, mut speeds) = (Vec::new(), Vec::new());
         for l in lines {
             s.simulated_s += l.maze_time_s;
             s.stalled += (l.mcu.stalls > 0) as usize;
@@ -345,7 +367,15 @@ impl Summary {
                     if l.clean {
                         s.clean += 1;
                         search.extend(l.runs.iter().find(|r| r.kind == "search").map(|r| r.time_s));
-                        fast.extend(l.runs.iter().rfind(|r| r.kind == "fast").map(|r| r.time_s));
+                        let last_fast = l.runs.iter().rfind(|r| r.kind == "fast");
+                        fast.extend(last_fast.map(|r| r.time_s));
+                        ratios.extend(last_fast.and_then(|r| Some(r.time_s / r.bound_s?)));
+                        speeds.extend(
+                            l.runs
+                                .iter()
+                                .find(|r| r.kind == "search")
+                                .map(|r| r.cells as f64 * crate::physics::world::CELL_M / r.time_s),
+                        );
                     } else {
                         let kind = failure_kind(l.failure.as_deref().unwrap_or(""));
                         *s.failures.entry(kind.to_string()).or_default() += 1;
@@ -355,6 +385,8 @@ impl Summary {
         }
         s.mean_search_s = mean(search);
         s.mean_fast_s = mean(fast);
+        s.over_bound = (!ratios.is_empty()).then(|| [quantile(&mut ratios, 0.5), quantile(&mut ratios, 0.9)]);
+        s.median_search_m_s = (!speeds.is_empty()).then(|| quantile(&mut speeds, 0.5));
         s.worst_turns = WorstTurns::of(lines);
         s
     }

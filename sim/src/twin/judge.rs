@@ -193,6 +193,7 @@ impl Judge {
                 lost_steps: 0,
                 peak_slip_m_s: 0.0,
                 peak_lateral_mu_g: 0.0,
+                bound_s: None,
             });
             self.lost_at_start = lost_steps;
         }

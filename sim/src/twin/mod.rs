@@ -390,6 +390,20 @@ impl Twin<'_, '_> {
             })
             .count() as u32;
         r.runs = std::mem::take(&mut self.judge.runs);
+        // Each timed fast run entered the goal; so did the paths driven
+        // that end in it, in the same order.
+        let mut paths = self
+            .watch
+            .driven
+            .iter()
+            .filter(|p| p.last().is_some_and(|&c| file.goals.contains(c)));
+        let robot = &self.loaded.robot;
+        for run in r.runs.iter_mut().filter(|run| run.kind == "fast") {
+            run.bound_s = paths
+                .next()
+                .and_then(|p| crate::study::bound::bound(robot, p, crate::physics::world::CELL_M))
+                .map(|b| b.time_s);
+        }
         r.turns = self.turns.take().map(|t| t.done).unwrap_or_default();
         r.best_score_s = r
             .runs

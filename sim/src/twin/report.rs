@@ -37,6 +37,16 @@ pub struct RunReport {
     pub peak_slip_m_s: f64,
     /// Largest lateral acceleration (10 ms mean) over μ·g.
     pub peak_lateral_mu_g: f64,
+    /// For a fast run: the least time physics allows along the path it
+    /// drove (`study::bound`), s.
+    pub bound_s: Option<f64>,
+}
+
+impl RunReport {
+    /// The run's time over its bound, if it has one.
+    pub fn over_bound(&self) -> Option<f64> {
+        self.bound_s.map(|b| self.time_s / b)
+    }
 }
 
 /// Everything one competition in the twin measured.

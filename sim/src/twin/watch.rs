@@ -28,6 +28,8 @@ pub(super) struct Watch {
     before_fast: Option<Brain>,
     /// The fast run's planned cells and the cells driven so far.
     plan: Option<(Vec<Cell>, Vec<Cell>)>,
+    /// The cells each fast run drove, the start first, in order.
+    pub driven: Vec<Vec<Cell>>,
 }
 
 /// The cells a fast run's plan drives, the start first, planned on a copy
@@ -63,6 +65,7 @@ impl Watch {
             last_state: fw.state(),
             before_fast: None,
             plan: None,
+            driven: Vec::new(),
         }
     }
 
@@ -146,6 +149,7 @@ impl Watch {
             }
             let followed = report.fast_path_followed.unwrap_or(true) && want == got;
             report.fast_path_followed = Some(followed);
+            self.driven.push(got);
         }
         self.last_state = fw.state();
     }

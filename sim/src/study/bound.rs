@@ -1,0 +1,256 @@
+//! The bound: the least time physics allows along the path a fast run
+//! drove, for the robot file's body, tyres and motors.
+//!
+//! The path is the cells the run entered, driven as the firmware drives
+//! them: from rest at the start cell's centre, whole cells straight, each
+//! 90° turn a lead-in straight, a quarter circle and a lead-out straight
+//! inside its cell (`turn_straight_mm`, the arc's radius half a cell less
+//! it), to rest at the centre of the goal cell it enters. Along it, a
+//! forward pass accelerates and a backward pass brakes as hard as both
+//! wheels allow at each point: each wheel pushes half of `m·a_x` plus the
+//! loaded skid's drag along, and half of `m·v²·κ` across, inside the
+//! friction circle `μ·N` of its own load (weight transfer,
+//! [`crate::physics::load`]), and its motor gives the torque for that and
+//! for the rotor's own acceleration within the pull-out torque at the
+//! wheel's step rate. The full μ counts, not the firmware's grip margin.
+//! The bound is the time from the start cell's edge to the goal cell's,
+//! as the judge times a run. `docs/physics.md` derives it and checks it on
+//! a hand-computed case.
+
+use firmware_core::{Cell, Dir, Rel};
+
+use crate::physics::load::Support;
+use crate::physics::stepper::MotorModel;
+use crate::robot::Robot;
+
+/// Path resolution, m.
+const DS: f64 = 0.001;
+
+/// The least-time profile's figures.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bound {
+    /// From the start cell's edge to the goal cell's, s.
+    pub time_s: f64,
+    /// The highest speed on the way, m/s.
+    pub top_m_s: f64,
+}
+
+/// One wheel's share of the body, and the limits it works within.
+struct Body {
+    mass: f64,
+    mu: f64,
+    skid_mu: f64,
+    half_track: f64,
+    wheel_r: f64,
+    step_m: f64,
+    rotor: f64,
+    support: Support,
+    motor: MotorModel,
+}
+
+impl Body {
+    fn of(robot: &Robot) -> Body {
+        Body {
+            mass: robot.mass_kg,
+            mu: robot.tyre_mu,
+            skid_mu: robot.skid_mu,
+            half_track: robot.track_mm / 2000.0,
+            wheel_r: robot.wheel_radius_mm / 1000.0,
+            step_m: robot.step_m(),
+            rotor: robot.motor.rotor_inertia_kg_m2,
+            support: Support::new(robot),
+            motor: MotorModel::new(&robot.motor),
+        }
+    }
+
+    /// Whether the body can move at `v` on curvature `kappa` (1/m, left
+    /// positive) with forward acceleration `a`.
+    fn holds(&self, v: f64, kappa: f64, a: f64) -> bool {
+        let lateral = v * v * kappa;
+        let loads = self.support.loads(a, lateral);
+        let drag = self.skid_mu * (loads.skids[0] + loads.skids[1]);
+        let along = (self.mass * a + drag) / 2.0;
+        let across = self.mass * lateral / 2.0;
+        [-1.0, 1.0].into_iter().zip(loads.wheels).all(|(side, load)| {
+            let k = 1.0 + side * kappa * self.half_track;
+            let torque = along * self.wheel_r + self.rotor * a * k / self.wheel_r;
+            let steps_s = v * k / self.step_m;
+            along.hypot(across) <= self.mu * load
+                && torque.abs() <= self.motor.pull_out(steps_s)
+        })
+    }
+
+    /// The largest `a` in `[0, hi]` (signed by `sign`) the body holds.
+    fn most(&self, v: f64, kappa: f64, sign: f64) -> f64 {
+        if !self.holds(v, kappa, 0.0) {
+            return 0.0;
+        }
+        let (mut lo, mut hi) = (0.0, 60.0);
+        for _ in 0..40 {
+            let mid = (lo + hi) / 2.0;
+            if self.holds(v, kappa, sign * mid) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        lo
+    }
+
+    /// The highest speed the body holds on curvature `kappa`.
+    fn top(&self, kappa: f64) -> f64 {
+        let (mut lo, mut hi) = (0.0, 20.0);
+        for _ in 0..50 {
+            let mid = (lo + hi) / 2.0;
+            if self.holds(mid, kappa, 0.0) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        lo
+    }
+}
+
+/// The curvature along the path of `cells` (start first, each next to the
+/// one before), sampled every [`DS`]: half a cell out of the start, a
+/// cell or a turn per cell, half a cell into the last. None when the cells
+/// do not make such a path (a gap, a 180° turn).
+pub fn curvature(cells: &[Cell], cell_m: f64, turn_straight_m: f64) -> Option<Vec<f64>> {
+    let heading = |a: Cell, b: Cell| match (b.x as i16 - a.x as i16, b.y as i16 - a.y as i16) {
+        (0, 1) => Some(Dir::North),
+        (1, 0) => Some(Dir::East),
+        (0, -1) => Some(Dir::South),
+        (-1, 0) => Some(Dir::West),
+        _ => None,
+    };
+    let headings: Vec<Dir> = cells
+        .windows(2)
+        .map(|w| heading(w[0], w[1]))
+        .collect::<Option<_>>()?;
+    if headings.is_empty() {
+        return None;
+    }
+    let mut pieces = vec![(cell_m / 2.0, 0.0)];
+    for (i, &h) in headings.iter().enumerate() {
+        let next = headings.get(i + 1).copied();
+        match next.map(|n| h.rel_to(n)) {
+            None => pieces.push((cell_m / 2.0, 0.0)),
+            Some(Rel::Front) => pieces.push((cell_m, 0.0)),
+            Some(turn @ (Rel::Left | Rel::Right)) => {
+                let r = cell_m / 2.0 - turn_straight_m;
+                let k = if turn == Rel::Left { 1.0 / r } else { -1.0 / r };
+                pieces.push((turn_straight_m, 0.0));
+                pieces.push((std::f64::consts::FRAC_PI_2 * r, k));
+                pieces.push((turn_straight_m, 0.0));
+            }
+            Some(Rel::Back) => return None,
+        }
+    }
+    let mut out = Vec::new();
+    for (length, kappa) in pieces {
+        let n = (length / DS).round() as usize;
+        out.extend(std::iter::repeat_n(kappa, n));
+    }
+    Some(out)
+}
+
+/// The bound along `cells` for `robot` in a maze of `cell_m` pitch.
+pub fn bound(robot: &Robot, cells: &[Cell], cell_m: f64) -> Option<Bound> {
+    let kappa = curvature(cells, cell_m, robot.firmware.turn_straight_mm / 1000.0)?;
+    let body = Body::of(robot);
+    let n = kappa.len();
+    // The speed cap of each distinct curvature (straights and arcs).
+    let mut caps: Vec<(f64, f64)> = Vec::new();
+    let mut cap = |k: f64| {
+        if let Some(&(_, v)) = caps.iter().find(|c| c.0 == k) {
+            return v;
+        }
+        let v = body.top(k);
+        caps.push((k, v));
+        v
+    };
+    // v[i] is the speed at distance i·DS; 0 at both ends.
+    let mut v: Vec<f64> = (0..=n).map(|i| cap(kappa[i.min(n - 1)])).collect();
+    v[0] = 0.0;
+    v[n] = 0.0;
+    for i in 0..n {
+        let a = body.most(v[i], kappa[i], 1.0);
+        v[i + 1] = v[i + 1].min((v[i] * v[i] + 2.0 * a * DS).sqrt());
+    }
+    for i in (0..n).rev() {
+        let b = body.most(v[i + 1], kappa[i], -1.0);
+        v[i] = v[i].min((v[i + 1] * v[i + 1] + 2.0 * b * DS).sqrt());
+    }
+    let (from, to) = (
+        (cell_m / 2.0 / DS).round() as usize,
+        n - (cell_m / 2.0 / DS).round() as usize,
+    );
+    let time_s = (from..to)
+        .map(|i| 2.0 * DS / (v[i] + v[i + 1]).max(1e-9))
+        .sum();
+    let top_m_s = v.iter().copied().fold(0.0, f64::max);
+    Some(Bound { time_s, top_m_s })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The thesis robot with the simplest body: no weight transfer, no
+    /// skid drag, no rotor, a motor that never limits.
+    fn point_mass() -> Robot {
+        let mut r = crate::scene::builtin().robot;
+        r.com_height_mm = 0.0;
+        r.com_ahead_mm = 0.0;
+        r.skid_mu = 0.0;
+        r.motor.rotor_inertia_kg_m2 = 1e-12;
+        r.motor.pull_out = vec![(0.0, 1e6)];
+        r
+    }
+
+    fn column(n: u8) -> Vec<Cell> {
+        (0..n).map(|y| Cell::new(0, y)).collect()
+    }
+
+    #[test]
+    fn a_straight_is_a_triangle_at_mu_g() {
+        // Five cells from centre to centre, 0.72 m at a = μ·g each way:
+        // v = √(2as) to the middle and back; timed from 90 mm to 90 mm
+        // before the end: t = 2(√(2·0.36/a) − √(2·0.09/a)).
+        let r = point_mass();
+        let a = r.tyre_mu * crate::robot::G;
+        let want = 2.0 * ((2.0 * 0.36 / a).sqrt() - (2.0 * 0.09 / a).sqrt());
+        let b = bound(&r, &column(5), 0.18).unwrap();
+        assert!((b.time_s / want - 1.0).abs() < 2e-3, "{} s, want {want} s", b.time_s);
+        assert!((b.top_m_s - (2.0 * a * 0.36).sqrt()).abs() < 0.01);
+    }
+
+    #[test]
+    fn a_turn_is_driven_at_the_speed_whose_v2_over_r_is_mu_g() {
+        // Three cells up, a right turn in the third, two cells east: the
+        // arc (R = 65 mm) at v = √(μ·g·R), the straights at μ·g to and
+        // from it.
+        let r = point_mass();
+        let mu_g = r.tyre_mu * crate::robot::G;
+        let cells = [(0, 0), (0, 1), (0, 2), (1, 2), (2, 2)].map(|(x, y)| Cell::new(x, y));
+        let b = bound(&r, &cells, 0.18).unwrap();
+        let radius = 0.065;
+        let vc = (mu_g * radius).sqrt();
+        // Start centre to the arc: 90 + 180 + 25 mm; the arc; arc to the
+        // goal centre: 25 + 180 + 90 mm (accelerate then brake to rest).
+        let (s1, arc, s2) = (0.295, std::f64::consts::FRAC_PI_2 * radius, 0.295);
+        // t over [x0, x1] from rest at x = 0 at constant a: √(2x1/a) − √(2x0/a).
+        let from_rest = |x0: f64, x1: f64| (2.0 * x1 / mu_g).sqrt() - (2.0 * x0 / mu_g).sqrt();
+        // Leg 1: accelerate from rest, brake to vc at its end: the peak
+        // where v² = 2a·x = vc² + 2a·(s1 − x).
+        let peak = |s: f64| (s + vc * vc / (2.0 * mu_g)) / 2.0;
+        let leg = |s: f64, x0: f64| {
+            let xp = peak(s);
+            let vp = (2.0 * mu_g * xp).sqrt();
+            from_rest(x0, xp) + (vp - vc) / mu_g
+        };
+        let want = leg(s1, 0.09) + arc / vc + leg(s2, 0.09);
+        assert!((b.time_s / want - 1.0).abs() < 3e-3, "{} s, want {want} s", b.time_s);
+    }
+}
