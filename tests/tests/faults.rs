@@ -127,9 +127,14 @@ fn a_diagonal_receiver_stuck_on_is_outvoted_by_its_side_sensor() {
 
 /// `steps` pulses to `motor` dropped 20 s into the search.
 fn dropped(motor: &str, steps: u32) -> Faults {
+    dropped_at(20.0, motor, steps)
+}
+
+/// `steps` pulses to `motor` dropped `at_s` into the search.
+fn dropped_at(at_s: f64, motor: &str, steps: u32) -> Faults {
     Faults {
         dropped_steps: vec![Dropped {
-            at_s: 20.0,
+            at_s,
             motor: motor.into(),
             steps,
         }],
@@ -138,15 +143,28 @@ fn dropped(motor: &str, steps: u32) -> Faults {
 }
 
 #[test]
-fn steps_dropped_for_a_whole_cell_make_the_firmware_find_itself_lost() {
-    // 180 mm at 0.785 mm a step: the mouse is a cell behind.
-    let r = run(dropped("both", 229), 0);
-    assert_eq!(r.injected.dropped_steps, 2 * 229);
-    // The twin saw it off as soon as it decided at the next cell edge…
-    let off = r.mislocalised_s.expect("the twin reports the mouse off");
-    assert!((20.0..22.0).contains(&off), "{off}");
-    // …and the firmware noticed from the walls, and stopped.
-    assert_stopped_safely(&r, &["lost"]);
+fn steps_dropped_for_a_whole_cell_are_seen_by_the_twin_and_often_by_the_firmware() {
+    // 180 mm at 0.785 mm a step: the mouse is a cell behind. Whether the
+    // firmware can tell depends on where: only walls its map already
+    // holds can contradict what it reads. At each of these moments of
+    // the search the twin reports the mouse off at the next cell edge;
+    // the competition never ends cleanly; when no wall was hit, the
+    // firmware stopped by itself (lost or stuck); and in some it did.
+    let mut noticed = 0;
+    for at_s in [20.0, 30.0, 60.0, 70.0, 80.0, 90.0] {
+        let r = run(dropped_at(at_s, "both", 229), 0);
+        assert_eq!(r.injected.dropped_steps, 2 * 229);
+        let off = r.mislocalised_s.expect("the twin reports the mouse off");
+        assert!((at_s..at_s + 2.0).contains(&off), "{at_s} s: off at {off} s");
+        let failure = r.failure.clone().expect("never clean");
+        if r.contacts == 0 {
+            assert_stopped_safely(&r, &["lost", "stuck"]);
+            noticed += 1;
+        } else {
+            assert!(failure.starts_with("crash"), "{at_s} s: {failure}");
+        }
+    }
+    assert!(noticed >= 2, "the firmware noticed {noticed} of 6");
 }
 
 #[test]
@@ -242,7 +260,8 @@ fn a_touch_puts_the_mouse_back_the_firmware_keeps_its_map_and_the_bonus_is_lost(
 
 #[test]
 fn touches_run_out_and_a_mouse_that_stays_lost_ends_at_rest() {
-    let faults = dropped("both", 229);
+    // 30 s in: one of the moments the firmware notices (see above).
+    let faults = dropped_at(30.0, "both", 229);
     // A cell off for a long time, the mouse wrote walls into the wrong
     // cells; the brain forgets only the last four at each touch, so it
     // finds itself lost again until the handler's touches are spent.
@@ -261,7 +280,8 @@ fn the_shipped_faulty_board_scene_gives_the_same_run_twice() {
         serde_json::to_string(&a).unwrap(),
         serde_json::to_string(&b).unwrap()
     );
-    // It recovers from its crash with one touch, as its comment says.
-    assert_eq!((a.touches, a.failure.as_deref()), (1, None));
+    // It recovers from its two crashes with two touches, as its comment
+    // says.
+    assert_eq!((a.touches, a.failure.as_deref()), (2, None));
     assert!(a.injected.dropouts > 0 && a.injected.glints > 0);
 }

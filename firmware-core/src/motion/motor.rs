@@ -78,8 +78,11 @@ impl Drive {
             // The inner wheel of a turn runs at its share of the turn
             // speed, whatever speed the straight before it ended at.
             self.index = hold;
-        } else if matches!(leg.profile, Profile::Ramp { top, end } if top == end && top == hold) {
-            // So does the outer wheel: both start the turn together.
+        } else if self.moving
+            && matches!(leg.profile, Profile::Ramp { top, end } if top == end && top == hold)
+        {
+            // So does the outer wheel: both start the turn together (from
+            // rest every leg ramps up from the table's first step).
             self.index = hold;
         } else if self.moving {
             self.index = self.next_index(leg, leg.steps);
@@ -277,6 +280,27 @@ mod tests {
         for w in counts[..101].windows(2) {
             assert!(w[1] < w[0]);
         }
+    }
+
+    #[test]
+    fn a_cruise_leg_from_rest_ramps_up_and_one_at_speed_holds_its_speed() {
+        let table = AccelTable::new(50_000_000, 3000);
+        let cruise = Leg {
+            steps: 200,
+            forward: true,
+            profile: Profile::Ramp { top: 100, end: 100 },
+        };
+        // From rest: the first step is the table's first, however fast
+        // the leg's cruise (a step to 760 steps/s from rest spins the
+        // wheel).
+        let mut d = Drive::default();
+        assert_eq!(d.begin(cruise, &table, 100), table.count(0));
+        // Already moving (a turn's outer wheel after its lead-in): it
+        // starts at the speed it holds.
+        for _ in 0..150 {
+            d.tick(&table);
+        }
+        assert_eq!(d.begin(cruise, &table, 100), table.count(100));
     }
 
     #[test]
