@@ -25,12 +25,13 @@ pub use mousetwin_files::{fault, mazefile, robot, ron_file, scene};
 
 use physics::world::{CELL_M, WALL_M};
 
-/// The firmware constants a scene flashes: its robot's, on the classic
+/// The firmware constants a scene flashes: its robot's profile, on the classic
 /// pitch (every maze is built at it), with the scene's fast runs and time
 /// limit. Both twins run the firmware with them.
 pub fn firmware_config(loaded: &scene::Loaded) -> firmware_core::Config {
     let scene = &loaded.scene;
     loaded.robot.firmware_config(
+        loaded.firmware(),
         (CELL_M * 1000.0) as u32,
         WALL_M * 1000.0,
         scene.fast_runs,

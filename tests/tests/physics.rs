@@ -84,23 +84,21 @@ fn steps_are_lost_beyond_the_motor_and_never_on_the_firmware_tables() {
     let over = physics_checks::overdrive(&r, 20_000.0, 3000.0);
     assert!(over.lost_steps > 0, "{over:?}");
     assert_eq!(over.lost_steps % 4, 0, "whole electrical cycles");
-    for ramp in physics_checks::firmware_ramps(&r) {
-        assert_eq!(ramp.lost_steps, 0, "{}", ramp.name);
+    for (name, profile) in &r.profiles {
+        for ramp in physics_checks::firmware_ramps(&r, name, profile) {
+            assert_eq!(ramp.lost_steps, 0, "{}", ramp.name);
+        }
     }
 }
 
 #[test]
 fn the_turn_calibration_in_the_robot_file_is_what_the_twin_measures() {
     let r = robot();
-    let arc = physics_checks::arc_offset(&r);
-    assert!(
-        (arc.outside_mm - r.firmware.turn_inset_mm).abs() < 0.5,
-        "{arc:?}"
-    );
-    assert!(
-        (arc.behind_mm - r.firmware.turn_lag_mm).abs() < 0.5,
-        "{arc:?}"
-    );
+    for (name, p) in &r.profiles {
+        let arc = physics_checks::arc_offset(&r, p);
+        assert!((arc.outside_mm - p.turn_inset_mm).abs() < 0.5, "{name}: {arc:?}");
+        assert!((arc.behind_mm - p.turn_lag_mm).abs() < 0.5, "{name}: {arc:?}");
+    }
 }
 
 #[test]

@@ -86,7 +86,7 @@ fn an_impossible_robot_value_is_named_with_what_was_expected() {
     for (from, to, field) in [
         ("mass_kg: 0.40", "mass_kg: -1.0", "mass_kg"),
         ("tyre_mu: 0.7", "tyre_mu: 0.0", "tyre_mu"),
-        ("fast_accel: 4000", "fast_accel: 12000", "firmware"),
+        ("fast_accel: 4000", "fast_accel: 12000", "profiles"),
         ("com_height_mm: 22.0", "com_height_mm: -3.0", "com_height_mm"),
         (
             "skids_mm: [(45.0, 0.0), (-40.0, 0.0)]",
@@ -111,6 +111,30 @@ fn a_missing_maze_file_is_reported_with_its_path() {
     std::fs::write(dir.join("s.ron"), SCENE).unwrap();
     let e = scene::load(&dir.join("s.ron")).unwrap_err().to_string();
     assert!(e.contains("twin-2013.txt"), "{e}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_profile_the_robot_does_not_have_is_named_with_its_line_and_the_profiles() {
+    let dir = std::env::temp_dir().join(format!("mousetwin-profile-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("robots")).unwrap();
+    std::fs::create_dir_all(dir.join("mazes")).unwrap();
+    std::fs::write(dir.join("robots/thesis-stepper.ron"), ROBOT).unwrap();
+    std::fs::write(
+        dir.join("mazes/twin-2013.txt"),
+        include_str!("../../scenes/mazes/twin-2013.txt"),
+    )
+    .unwrap();
+    let text = SCENE.replace(
+        "robot: \"robots/thesis-stepper.ron\",",
+        "robot: \"robots/thesis-stepper.ron\",\n    profile: \"warp\",",
+    );
+    assert!(text.contains("warp"));
+    std::fs::write(dir.join("s.ron"), &text).unwrap();
+    let e = scene::load(&dir.join("s.ron")).unwrap_err().to_string();
+    let line = text.lines().position(|l| l.contains("warp")).unwrap() + 1;
+    assert!(e.contains(&format!("s.ron:{line}: field `profile`")), "{e}");
+    assert!(e.contains("thesis"), "{e}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

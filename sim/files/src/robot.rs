@@ -4,6 +4,7 @@
 //! Body frame: origin at the midpoint of the wheel axle, x forward, y to the
 //! left, millimetres and degrees unless a field's name says otherwise.
 
+use std::collections::BTreeMap;
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
@@ -58,8 +59,9 @@ pub struct Robot {
     pub mcu: Mcu,
     /// The five IR sensors and their receivers.
     pub ir: Ir,
-    /// The firmware's speed and acceleration choices.
-    pub firmware: FirmwareParams,
+    /// The firmware's speed, turn and acceleration choices, by name (a
+    /// scene picks one): `thesis` drives as the thesis did.
+    pub profiles: BTreeMap<String, FirmwareParams>,
     /// Largest share of μ·g the firmware's accelerations may use.
     pub grip_margin: f64,
 }
@@ -211,12 +213,12 @@ impl Robot {
     /// (search trips, fast runs) and a time limit.
     pub fn firmware_config(
         &self,
+        f: &FirmwareParams,
         cell_mm: u32,
         wall_mm: f64,
         fast_runs: u8,
         time_limit_s: f64,
     ) -> firmware_core::Config {
-        let f = &self.firmware;
         let front = &self.ir.sensors[2].thresholds_mm;
         let stop = self.front_stop_mm(cell_mm as f64, wall_mm);
         let align_mm = (front[2] - stop).max(0.0);
@@ -252,13 +254,12 @@ impl Robot {
         }
     }
 
-    /// The peak accelerations the firmware's choices ask for in a maze of
-    /// `cell_mm` pitch, m/s²: (straight, lateral in a turn).
-    pub fn planned_accelerations(&self, cell_mm: f64) -> (f64, f64) {
+    /// The peak accelerations profile `f` asks for in a maze of `cell_mm`
+    /// pitch, m/s²: (straight, lateral in a turn).
+    pub fn planned_accelerations(&self, f: &FirmwareParams, cell_mm: f64) -> (f64, f64) {
         let step = self.step_m();
-        let f = &self.firmware;
         let straight = f.fast_accel.max(f.search_accel) as f64 * step;
-        let r = (cell_mm / 2.0 - self.firmware.turn_straight_mm) / 1000.0;
+        let r = (cell_mm / 2.0 - f.turn_straight_mm) / 1000.0;
         let (r1, r2) = (r - self.track_mm / 2000.0, r + self.track_mm / 2000.0);
         let outer = f.fast_turn_speed.max(f.search_speed) as f64 * step;
         let centre = outer * (r1 + r2) / (2.0 * r2);
@@ -389,10 +390,21 @@ impl Robot {
         Ok(())
     }
 
-    /// The firmware's speeds, turn geometry and accelerations (inside the
+    /// Every profile's speeds, turn geometry and accelerations (inside the
     /// grip margin).
     fn check_firmware(&self) -> Result<(), (&'static str, String)> {
-        let f = &self.firmware;
+        if self.profiles.is_empty() {
+            return Err(("profiles", "at least one firmware profile".into()));
+        }
+        for (name, f) in &self.profiles {
+            self.check_profile(f)
+                .map_err(|(field, e)| (field, format!("{e} (profile {name})")))?;
+        }
+        Ok(())
+    }
+
+    /// One profile's speeds, turn geometry and accelerations.
+    fn check_profile(&self, f: &FirmwareParams) -> Result<(), (&'static str, String)> {
         if [
             f.search_accel,
             f.search_speed,
@@ -403,7 +415,7 @@ impl Robot {
         ]
         .contains(&0)
         {
-            return Err(("firmware", "speeds and accelerations above 0".into()));
+            return Err(("profiles", "speeds and accelerations above 0".into()));
         }
         if self.track_mm >= 180.0 {
             return Err(("track_mm", "a track narrower than a cell".into()));
@@ -416,11 +428,11 @@ impl Robot {
                 "0 to 40 mm, leaving the inner wheel a turn radius above 0".into(),
             ));
         }
-        let (straight, lateral) = self.planned_accelerations(180.0);
+        let (straight, lateral) = self.planned_accelerations(f, 180.0);
         let limit = self.grip_margin * self.tyre_mu * G;
         if straight > limit || lateral > limit {
             return Err((
-                "firmware",
+                "profiles",
                 format!(
                     "accelerations within grip_margin·μ·g = {limit:.2} m/s², \
                      got {straight:.2} m/s² on straights and {lateral:.2} m/s² in turns"

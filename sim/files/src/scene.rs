@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::fault::Faults;
 use crate::mazefile::{self, MazeFile};
-use crate::robot::Robot;
+use crate::robot::{FirmwareParams, Robot};
 use crate::ron_file::{self, RonError};
 
 /// A scene file.
@@ -21,6 +21,9 @@ pub struct Scene {
     pub maze: String,
     /// Robot file.
     pub robot: String,
+    /// The robot's firmware profile to flash (`thesis` when not given).
+    #[serde(default = "thesis")]
+    pub profile: String,
     /// Search strategy: dfs, bfs, flood-frl, flood-centripetal or optimal.
     pub algorithm: String,
     /// Most start-to-goal trips of the search run before the fast runs
@@ -50,6 +53,10 @@ pub struct Scene {
     pub faults: Faults,
 }
 
+fn thesis() -> String {
+    "thesis".into()
+}
+
 /// A scene with its maze and robot loaded.
 #[derive(Clone, Debug)]
 pub struct Loaded {
@@ -63,6 +70,26 @@ pub struct Loaded {
     pub robot: Robot,
     /// The strategy.
     pub strategy: Strategy,
+}
+
+impl Loaded {
+    /// The firmware profile the scene flashes (checked at load).
+    pub fn firmware(&self) -> &FirmwareParams {
+        self.robot
+            .profiles
+            .get(&self.scene.profile)
+            .or_else(|| self.robot.profiles.values().next())
+            .expect("a robot has a profile (checked)")
+    }
+}
+
+/// Whether `robot` has the profile `scene` asks for, else what was expected.
+pub fn check_profile(scene: &Scene, robot: &Robot) -> Result<(), String> {
+    if robot.profiles.contains_key(&scene.profile) {
+        return Ok(());
+    }
+    let names: Vec<&str> = robot.profiles.keys().map(String::as_str).collect();
+    Err(format!("one of the robot's profiles: {}", names.join(", ")))
 }
 
 /// Why a scene could not be loaded.
@@ -118,6 +145,7 @@ pub fn load(path: &Path) -> Result<Loaded, SceneError> {
     let dir = path.parent().unwrap_or(Path::new("."));
     let robot = Robot::read(&dir.join(&scene.robot))?;
     scene.faults.check(path, &text, &robot)?;
+    check_profile(&scene, &robot).map_err(|e| RonError::field(path, &text, "profile", e))?;
     let maze = mazefile::read(&dir.join(&scene.maze))?;
     Ok(Loaded {
         path: path.to_path_buf(),

@@ -85,14 +85,13 @@ fn print_checks(robot: &Robot, v: &Validation, failures: &[String]) {
     for s in &v.step_trains {
         println!("4. {}: {} steps lost", s.name, s.lost_steps);
     }
-    println!(
-        "turn calibration: a search-speed arc ends {:.1} mm outside and {:.1} mm behind its kinematic end, {:.2}° short (robot file: turn_inset_mm {}, turn_lag_mm {})",
-        v.arc.outside_mm,
-        v.arc.behind_mm,
-        v.arc.under_deg,
-        robot.firmware.turn_inset_mm,
-        robot.firmware.turn_lag_mm
-    );
+    for (name, arc) in &v.arcs {
+        let p = &robot.profiles[name];
+        println!(
+            "turn calibration, {name} profile: a search-speed arc ends {:.1} mm outside and {:.1} mm behind its kinematic end, {:.2}° short (robot file: turn_inset_mm {}, turn_lag_mm {})",
+            arc.outside_mm, arc.behind_mm, arc.under_deg, p.turn_inset_mm, p.turn_lag_mm
+        );
+    }
     for f in failures {
         println!("FAILED: {f}");
     }

@@ -21,7 +21,7 @@ use firmware_core::{Cell, Dir, Rel};
 
 use crate::physics::load::Support;
 use crate::physics::stepper::MotorModel;
-use crate::robot::Robot;
+use crate::robot::{FirmwareParams, Robot};
 
 /// Path resolution, m.
 const DS: f64 = 0.001;
@@ -155,9 +155,15 @@ pub fn curvature(cells: &[Cell], cell_m: f64, turn_straight_m: f64) -> Option<Ve
     Some(out)
 }
 
-/// The bound along `cells` for `robot` in a maze of `cell_m` pitch.
-pub fn bound(robot: &Robot, cells: &[Cell], cell_m: f64) -> Option<Bound> {
-    let kappa = curvature(cells, cell_m, robot.firmware.turn_straight_mm / 1000.0)?;
+/// The bound along `cells` for `robot` in a maze of `cell_m` pitch, with
+/// the turn geometry of `profile`.
+pub fn bound(
+    robot: &Robot,
+    profile: &FirmwareParams,
+    cells: &[Cell],
+    cell_m: f64,
+) -> Option<Bound> {
+    let kappa = curvature(cells, cell_m, profile.turn_straight_mm / 1000.0)?;
     let body = Body::of(robot);
     let n = kappa.len();
     // The speed cap of each distinct curvature (straights and arcs).
@@ -221,7 +227,7 @@ mod tests {
         let r = point_mass();
         let a = r.tyre_mu * crate::robot::G;
         let want = 2.0 * ((2.0 * 0.36 / a).sqrt() - (2.0 * 0.09 / a).sqrt());
-        let b = bound(&r, &column(5), 0.18).unwrap();
+        let b = bound(&r, &r.profiles["thesis"], &column(5), 0.18).unwrap();
         assert!((b.time_s / want - 1.0).abs() < 2e-3, "{} s, want {want} s", b.time_s);
         assert!((b.top_m_s - (2.0 * a * 0.36).sqrt()).abs() < 0.01);
     }
@@ -234,7 +240,7 @@ mod tests {
         let r = point_mass();
         let mu_g = r.tyre_mu * crate::robot::G;
         let cells = [(0, 0), (0, 1), (0, 2), (1, 2), (2, 2)].map(|(x, y)| Cell::new(x, y));
-        let b = bound(&r, &cells, 0.18).unwrap();
+        let b = bound(&r, &r.profiles["thesis"], &cells, 0.18).unwrap();
         let radius = 0.065;
         let vc = (mu_g * radius).sqrt();
         // Start centre to the arc: 90 + 180 + 25 mm; the arc; arc to the

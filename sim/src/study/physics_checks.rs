@@ -22,7 +22,7 @@ use serde::Serialize;
 
 use crate::physics::mouse::{Mouse, StepSample};
 use crate::physics::world::Pose;
-use crate::robot::{G, Robot};
+use crate::robot::{FirmwareParams, G, Robot};
 
 /// Physics rate of the checks, steps/s (the scenes' default).
 const PHYSICS_HZ: f64 = 1000.0;
@@ -385,10 +385,10 @@ pub fn overdrive(robot: &Robot, beta: f64, rate: f64) -> StepTrain {
     }
 }
 
-/// The firmware's search and fast-run ramps (its own tables): up, ten
+/// Profile `name`'s search and fast-run ramps (its own tables): up, ten
 /// cells at speed, down.
-pub fn firmware_ramps(robot: &Robot) -> Vec<StepTrain> {
-    let cfg = robot.firmware_config(180, 12.0, 1, 900.0);
+pub fn firmware_ramps(robot: &Robot, name: &str, profile: &FirmwareParams) -> Vec<StepTrain> {
+    let cfg = robot.firmware_config(profile, 180, 12.0, 1, 900.0);
     let f = cfg.timer_hz as f64;
     let tables = firmware_core::Tables::new(&cfg);
     let cell_steps = (0.18 / robot.step_m()) as u32;
@@ -397,7 +397,7 @@ pub fn firmware_ramps(robot: &Robot) -> Vec<StepTrain> {
         ("fast run", &tables.fast, cfg.fast_top_speed),
     ]
     .into_iter()
-    .map(|(name, table, speed)| {
+    .map(|(run, table, speed)| {
         let top = table.index_for(cfg.timer_hz, speed);
         let train = || table_train(table, f, top, 10 * cell_steps);
         let mut rig = Rig::new(robot, train(), train());
@@ -409,7 +409,7 @@ pub fn firmware_ramps(robot: &Robot) -> Vec<StepTrain> {
             rig.step();
         }
         StepTrain {
-            name: format!("firmware {name} table to {speed} steps/s"),
+            name: format!("{name} profile: {run} table to {speed} steps/s"),
             lost_steps: rig.mouse.lost_steps(),
         }
     })
@@ -432,13 +432,13 @@ pub struct ArcOffset {
 /// (its radius, outer wheel at speed, inner eased in and out), and
 /// straight on: the
 /// body against the pulses' kinematic pose 0.25 s after the arc.
-pub fn arc_offset(robot: &Robot) -> ArcOffset {
-    let cfg = robot.firmware_config(180, 12.0, 1, 900.0);
+pub fn arc_offset(robot: &Robot, profile: &FirmwareParams) -> ArcOffset {
+    let cfg = robot.firmware_config(profile, 180, 12.0, 1, 900.0);
     let step = robot.step_m();
     let rate = cfg.search_speed as f64;
     let beta = cfg.search_accel as f64;
     let (half_cell, half_track) = (
-        0.09 - robot.firmware.turn_straight_mm / 1000.0,
+        0.09 - profile.turn_straight_mm / 1000.0,
         robot.track_mm / 2000.0,
     );
     let quarter = |r: f64| (std::f64::consts::FRAC_PI_2 * r / step).round() as usize;
@@ -522,10 +522,10 @@ pub struct Validation {
     pub lateral: SlipOnset,
     /// Launches below and above μ·g.
     pub launches: Vec<Launch>,
-    /// Step trains beyond the motor and the firmware's own.
+    /// Step trains beyond the motor and each profile's own.
     pub step_trains: Vec<StepTrain>,
-    /// Where a search-speed arc ends: the firmware's turn calibration.
-    pub arc: ArcOffset,
+    /// Where each profile's search-speed arc ends: its turn calibration.
+    pub arcs: Vec<(String, ArcOffset)>,
 }
 
 impl Validation {
@@ -587,7 +587,9 @@ pub fn validate(robot: &Robot) -> Validation {
         .map(|w| circle(robot, w))
         .collect();
     let mut step_trains = vec![overdrive(robot, 20_000.0, 3000.0)];
-    step_trains.extend(firmware_ramps(robot));
+    for (name, profile) in &robot.profiles {
+        step_trains.extend(firmware_ramps(robot, name, profile));
+    }
     Validation {
         circles,
         lateral: lateral_slip(robot),
@@ -596,6 +598,10 @@ pub fn validate(robot: &Robot) -> Validation {
             .map(|&g| launch(robot, g))
             .collect(),
         step_trains,
-        arc: arc_offset(robot),
+        arcs: robot
+            .profiles
+            .iter()
+            .map(|(name, p)| (name.clone(), arc_offset(robot, p)))
+            .collect(),
     }
 }

@@ -127,6 +127,8 @@ pub fn apply(base: &Loaded, combo: &[(String, String)]) -> Result<Loaded, String
         .faults
         .check(&label("scene"), &scene_text, &robot)
         .map_err(|e| e.to_string())?;
+    crate::scene::check_profile(&scene, &robot)
+        .map_err(|e| format!("{}: profile: {e}", label("scene").display()))?;
     let mut loaded = base.clone();
     loaded.robot = robot;
     loaded.scene = scene;

@@ -401,7 +401,10 @@ impl Twin<'_, '_> {
         for run in r.runs.iter_mut().filter(|run| run.kind == "fast") {
             run.bound_s = paths
                 .next()
-                .and_then(|p| crate::study::bound::bound(robot, p, crate::physics::world::CELL_M))
+                .and_then(|p| {
+                    let profile = self.loaded.firmware();
+                    crate::study::bound::bound(robot, profile, p, crate::physics::world::CELL_M)
+                })
                 .map(|b| b.time_s);
         }
         r.turns = self.turns.take().map(|t| t.done).unwrap_or_default();
