@@ -242,6 +242,10 @@ impl Mouse {
             }
             for k in 0..2 {
                 let c = &self.skid_points[k];
+                if c.limit == 0.0 {
+                    // Lifted: the body rests on the other skid.
+                    continue;
+                }
                 let f = tyre::skid(c, &body);
                 tyre::push(c, &mut self.motion, f, h, self.inv_mass, self.inv_inertia);
                 self.impulse[2 + k] += f * h;

@@ -156,6 +156,11 @@ impl Rotor {
     pub fn turn(&mut self, m: &MotorModel, dt: f64) {
         self.angle += self.speed * dt;
         let e = m.teeth * (self.commanded as f64 * m.step_rad - self.angle);
+        // Inside the cycle it is in (the common case) nothing slipped.
+        let low = (2 * self.cycles_slipped - 1) as f64 * PI;
+        if (low..low + 2.0 * PI).contains(&e) {
+            return;
+        }
         let cycles = ((e + PI) * (0.5 / PI)).floor() as i64;
         if cycles != self.cycles_slipped {
             self.lost += 4 * (cycles - self.cycles_slipped).unsigned_abs();

@@ -86,7 +86,8 @@ impl Body {
             return 0.0;
         }
         let (mut lo, mut hi) = (0.0, 60.0);
-        for _ in 0..40 {
+        // 60 m/s² / 2²⁴: 4 µm/s² is far finer than any figure printed.
+        for _ in 0..24 {
             let mid = (lo + hi) / 2.0;
             if self.holds(v, kappa, sign * mid) {
                 lo = mid;
@@ -180,13 +181,19 @@ pub fn bound(
     let mut v: Vec<f64> = (0..=n).map(|i| cap(kappa[i.min(n - 1)])).collect();
     v[0] = 0.0;
     v[n] = 0.0;
+    // (Where the cap already holds the speed down, the limit need not be
+    // searched: v_next ≤ v ≤ √(v² + 2a·ds) for any a ≥ 0.)
     for i in 0..n {
-        let a = body.most(v[i], kappa[i], 1.0);
-        v[i + 1] = v[i + 1].min((v[i] * v[i] + 2.0 * a * DS).sqrt());
+        if v[i + 1] > v[i] {
+            let a = body.most(v[i], kappa[i], 1.0);
+            v[i + 1] = v[i + 1].min((v[i] * v[i] + 2.0 * a * DS).sqrt());
+        }
     }
     for i in (0..n).rev() {
-        let b = body.most(v[i + 1], kappa[i], -1.0);
-        v[i] = v[i].min((v[i + 1] * v[i + 1] + 2.0 * b * DS).sqrt());
+        if v[i] > v[i + 1] {
+            let b = body.most(v[i + 1], kappa[i], -1.0);
+            v[i] = v[i].min((v[i + 1] * v[i + 1] + 2.0 * b * DS).sqrt());
+        }
     }
     let (from, to) = (
         (cell_m / 2.0 / DS).round() as usize,
