@@ -67,6 +67,23 @@ fn ir_noise_and_dropouts_leave_the_map_right_and_the_run_clean() {
 }
 
 #[test]
+fn one_burst_in_ten_lost_leaves_the_run_clean() {
+    // A side receiver's "no wall" needs both its levels to read nothing,
+    // and the front's edge distance is taken once a straight: without
+    // those the dropouts fake post edges and re-detect the front wall, and
+    // this run brushes walls four times.
+    let r = run(
+        Faults {
+            ir_dropout: 0.10,
+            ..Faults::default()
+        },
+        0,
+    );
+    assert!(r.injected.dropouts > 50_000, "{:?}", r.injected);
+    assert_clean(&r);
+}
+
+#[test]
 fn false_walls_seen_for_a_moment_do_not_change_the_map() {
     let r = run(
         Faults {
@@ -280,8 +297,7 @@ fn the_shipped_faulty_board_scene_gives_the_same_run_twice() {
         serde_json::to_string(&a).unwrap(),
         serde_json::to_string(&b).unwrap()
     );
-    // It recovers from its two crashes with two touches, as its comment
-    // says.
-    assert_eq!((a.touches, a.failure.as_deref()), (2, None));
+    // It recovers from its crash with one touch, as its comment says.
+    assert_eq!((a.touches, a.failure.as_deref()), (1, None));
     assert!(a.injected.dropouts > 0 && a.injected.glints > 0);
 }

@@ -112,6 +112,8 @@ pub struct Firmware<'t> {
     /// Left-motor steps issued since power-up (the odometer that times a
     /// sensor change that is still being confirmed).
     odometer: u32,
+    /// The front wall's edge distance was seen on this straight.
+    front_fixed: bool,
     /// A post's face or the front wall's distance seen, not yet confirmed.
     pending: Option<Pending>,
     /// Samples the alignment state of the left, front and right sensors
@@ -196,6 +198,7 @@ impl<'t> Firmware<'t> {
             voting: true,
             starting: false,
             odometer: 0,
+            front_fixed: false,
             pending: None,
             held: [0; 3],
             decide_now: false,

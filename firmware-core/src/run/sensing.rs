@@ -214,8 +214,11 @@ impl Firmware<'_> {
         for (k, &i) in [0, 2, 4].iter().enumerate() {
             let change = self.state_of(&self.previous, i) != self.state_of(&self.levels, i);
             // Only a change from a state that had held counts: a sensor
-            // coming back from a dropout is not at a post.
-            changed[k] = change && self.held[k] >= DEBOUNCE;
+            // coming back from a dropout is not at a post. A side receiver's
+            // "no wall" takes both its levels dropping out, so it must
+            // have held for both levels' reads, DEBOUNCE times each.
+            let hold = if i == 2 { DEBOUNCE } else { 2 * DEBOUNCE };
+            changed[k] = change && self.held[k] >= hold;
             self.held[k] = if change {
                 1
             } else {
@@ -235,7 +238,13 @@ impl Firmware<'_> {
                 self.watch(i, edge, false);
             }
         }
-        if changed[1] && self.state_of(&self.levels, 2) {
+        // The front sensor's first report of the edge distance, before the
+        // decision at that edge, fixes it: any later one (a dropout that
+        // hid the level, the wall still ahead in the next cell) is not at
+        // that distance.
+        if changed[1] && self.state_of(&self.levels, 2) && self.both(|s| s.decide) && !self.front_fixed
+        {
+            self.front_fixed = true;
             self.watch(2, self.cfg.edge_at_front_um, false);
         }
     }
@@ -283,7 +292,14 @@ impl Firmware<'_> {
             return;
         }
         p.held += 1;
-        if p.held < DEBOUNCE {
+        // A side receiver's "no wall" is both its levels reading nothing:
+        // it must hold for both levels' reads, DEBOUNCE times each.
+        let hold = if p.stop || p.sensor == 2 {
+            DEBOUNCE
+        } else {
+            2 * DEBOUNCE
+        };
+        if p.held < hold {
             self.pending = Some(p);
             return;
         }
