@@ -238,13 +238,15 @@ impl Firmware<'_> {
                 self.watch(i, edge, false);
             }
         }
-        // The front sensor's first report of the edge distance, before the
-        // decision at that edge, fixes it: any later one (a dropout that
-        // hid the level, the wall still ahead in the next cell) is not at
-        // that distance.
-        if changed[1] && self.state_of(&self.levels, 2) && self.both(|s| s.decide) && !self.front_fixed
+        // The front sensor's report of the edge distance fixes that edge
+        // once, before the decision at it: a later report (the level hidden
+        // by a dropout and seen again, the wall still ahead in the next
+        // cell) is not at that distance.
+        if changed[1]
+            && self.state_of(&self.levels, 2)
+            && self.both(|s| s.decide)
+            && !self.front_fixed
         {
-            self.front_fixed = true;
             self.watch(2, self.cfg.edge_at_front_um, false);
         }
     }
@@ -325,6 +327,7 @@ impl Firmware<'_> {
             return;
         }
         let shift = (error + error.signum() * step / 2) / step;
+        self.front_fixed |= p.sensor == 2;
         for d in &mut self.drives {
             // Never so short that the leg cannot slow down in time.
             let least = d.braking_steps() as i64 + 1;
