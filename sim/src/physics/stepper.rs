@@ -57,11 +57,28 @@ impl MotorModel {
     /// The pull-out torque at `steps_s` (either direction), N·m: the robot
     /// file's curve, linear between its points, flat beyond the last.
     pub fn pull_out(&self, steps_s: f64) -> f64 {
+        self.pull_out_near(steps_s, &mut 0)
+    }
+
+    /// [`MotorModel::pull_out`], its segment searched from `hint` (the
+    /// segment of the last call, updated): a rotor's speed moves little
+    /// between sub-steps.
+    fn pull_out_near(&self, steps_s: f64, hint: &mut usize) -> f64 {
         let s = steps_s.abs();
-        self.pull_out
-            .iter()
-            .find(|&&(upper, _, _)| s <= upper)
-            .map_or(0.0, |&(_, at_zero, slope)| at_zero + slope * s)
+        let segs = &self.pull_out;
+        let mut k = (*hint).min(segs.len() - 1);
+        while k > 0 && s <= segs[k - 1].0 {
+            k -= 1;
+        }
+        while s > segs[k].0 && k + 1 < segs.len() {
+            k += 1;
+        }
+        *hint = k;
+        if s > segs[k].0 {
+            return 0.0;
+        }
+        let (_, at_zero, slope) = segs[k];
+        at_zero + slope * s
     }
 
     /// Rotor plus wheel inertia, kg·m².
@@ -90,6 +107,8 @@ pub struct Rotor {
     field_rad_s: f64,
     cycles_slipped: i64,
     lost: u64,
+    /// The pull-out curve's segment of the last torque.
+    segment: usize,
 }
 
 impl Rotor {
@@ -140,10 +159,11 @@ impl Rotor {
     }
 
     /// Motor torque on the rotor now, N·m.
-    pub fn torque(&self, m: &MotorModel, t_s: f64) -> f64 {
+    pub fn torque(&mut self, m: &MotorModel, t_s: f64) -> f64 {
         let steps_s = self.speed * m.steps_per_rad;
         let e = m.teeth * (self.commanded as f64 * m.step_rad - self.angle);
-        m.pull_out(steps_s) * e.sin() - m.damping * (self.speed - self.field_speed(m, t_s))
+        let pull_out = m.pull_out_near(steps_s, &mut self.segment);
+        pull_out * e.sin() - m.damping * (self.speed - self.field_speed(m, t_s))
     }
 
     /// The motor's torque acting over `dt` from `t_s`: changes the speed.

@@ -64,7 +64,7 @@ impl Clock {
 impl Twin<'_, '_> {
     /// Fires every interrupt due up to `end`, in tick order: the motors'
     /// timers, then the IR burst and the IR interrupt that reads an
-    /// earlier one; then the main loop if it is free.
+    /// earlier one; then the main loop if it is free and has been woken.
     pub(super) fn interrupts_until(&mut self, end: u64) {
         loop {
             let next = [
@@ -82,11 +82,16 @@ impl Twin<'_, '_> {
                 break;
             }
             self.board.now = next;
+            // The main loop has something new to look at after an
+            // interrupt, or when its pass ends (a burst alone changes
+            // nothing the firmware sees).
+            let mut woken = self.mcu.busy_until == Some(next);
             for motor in [Motor::Left, Motor::Right] {
                 if self.board.due[motor as usize] == Some(next) {
                     self.board.due[motor as usize] = None;
                     self.fw.on_timer(motor, &mut self.board);
                     self.mcu.timer_isr(motor, next);
+                    woken = true;
                 }
             }
             if let Some((at, readings)) = self.ir_burst
@@ -97,6 +102,7 @@ impl Twin<'_, '_> {
                     .on_sensors(readings.map(|r| r.detected()), &mut self.board);
                 self.mcu.ir_isr(next);
                 self.last_ir = board::with_codes(readings, &self.fw);
+                woken = true;
             }
             if self.clock.next_ir == next {
                 let p = self.board.mouse.pose();
@@ -110,7 +116,7 @@ impl Twin<'_, '_> {
                 self.ir_burst = Some((next + self.clock.latency_ticks, readings));
                 self.clock.next_ir += self.clock.ir_ticks;
             }
-            if self.mcu.free(next) {
+            if woken && self.mcu.free(next) {
                 self.fw.poll(&mut self.board);
                 self.mcu.ran(&self.fw, next);
             }
