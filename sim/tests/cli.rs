@@ -589,6 +589,8 @@ fn report_draws_a_batch_with_its_failed_maze_and_refuses_a_line_that_is_not_one(
         "titles"
     );
     assert!(picture.contains("failures by kind (1)"));
+    // The clean maze's fast run carries its bound: the ratio's panel.
+    assert!(picture.contains("fast run over its bound, clean mazes"));
     assert!(
         picture.contains("fault.txt: sensor fault"),
         "the failed maze, named"

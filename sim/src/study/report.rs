@@ -1,6 +1,7 @@
 //! Pictures of a batch (`mousetwin report`): the search and fast-run times
-//! of the clean mazes, the failures by kind, and small drawings of the
-//! failed mazes with where each run ended, from a batch's JSON lines.
+//! of the clean mazes and the fast runs over their bounds, the failures by
+//! kind, and small drawings of the failed mazes with where each run ended,
+//! from a batch's JSON lines.
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -29,6 +30,9 @@ pub struct BatchRun {
     pub search_s: Option<f64>,
     /// The last fast run's time, s.
     pub fast_s: Option<f64>,
+    /// The last fast run's time over its bound (the least time physics
+    /// allows on its path).
+    pub over_bound: Option<f64>,
     /// Where the axle was at the end of a run that was not clean, m.
     pub failed_at: Option<(f64, f64)>,
 }
@@ -53,13 +57,14 @@ pub fn read(path: &Path) -> anyhow::Result<Vec<BatchRun>> {
                 at()
             ));
         };
-        let time = |kind: &str| {
-            v["runs"].as_array().and_then(|runs| {
-                runs.iter()
-                    .rfind(|r| r["kind"] == kind)
-                    .and_then(|r| r["time_s"].as_f64())
-            })
+        let last = |kind: &str| {
+            v["runs"]
+                .as_array()
+                .and_then(|runs| runs.iter().rfind(|r| r["kind"] == kind))
         };
+        let time = |kind: &str| last(kind).and_then(|r| r["time_s"].as_f64());
+        let over_bound = last("fast")
+            .and_then(|r| Some(r["time_s"].as_f64()? / r["bound_s"].as_f64()?));
         runs.push(BatchRun {
             path: file.to_string(),
             solvable: v["solvable"].as_bool(),
@@ -67,6 +72,7 @@ pub fn read(path: &Path) -> anyhow::Result<Vec<BatchRun>> {
             failure: v["failure"].as_str().map(str::to_string),
             search_s: time("search"),
             fast_s: time("fast"),
+            over_bound,
             failed_at: v["failed_at"]
                 .as_array()
                 .and_then(|p| Some((p.first()?.as_f64()?, p.get(1)?.as_f64()?))),
@@ -88,8 +94,9 @@ const WIDTH: u32 = 1500;
 const ROW: u32 = 400;
 
 /// Draws `runs` to the SVG file `out`: a row of the clean mazes' search
-/// and fast-run times and the failures by kind, then up to eight failed
-/// mazes, each with a red ring where its run ended.
+/// and fast-run times, their fast runs over their bounds (when the lines
+/// carry bounds) and the failures by kind, then up to eight failed mazes,
+/// each with a red ring where its run ended.
 pub fn draw(out: &Path, runs: &[BatchRun]) -> anyhow::Result<()> {
     let failed: Vec<&BatchRun> = runs
         .iter()
@@ -101,10 +108,11 @@ pub fn draw(out: &Path, runs: &[BatchRun]) -> anyhow::Result<()> {
     let fail = |e: &dyn std::fmt::Display| anyhow!("{}: drawing: {e}", out.display());
     root.fill(&WHITE).map_err(|e| fail(&e))?;
     let (top, bottom) = root.split_vertically(ROW);
-    let panels = top.split_evenly((1, 3));
     let clean = |f: fn(&BatchRun) -> Option<f64>| -> Vec<f64> {
         runs.iter().filter(|r| r.clean).filter_map(f).collect()
     };
+    let ratios = clean(|r| r.over_bound);
+    let panels = top.split_evenly((1, if ratios.is_empty() { 3 } else { 4 }));
     let solvable = runs.iter().filter(|r| r.solvable == Some(true)).count();
     let title = format!(
         "search run, {} clean of {solvable} solvable (s)",
@@ -124,13 +132,22 @@ pub fn draw(out: &Path, runs: &[BatchRun]) -> anyhow::Result<()> {
         RGBColor(230, 120, 0),
     )
     .map_err(|e| fail(&e))?;
+    if !ratios.is_empty() {
+        histogram(
+            &panels[2],
+            "fast run over its bound, clean mazes (×)",
+            &ratios,
+            RGBColor(120, 40, 160),
+        )
+        .map_err(|e| fail(&e))?;
+    }
     let mut kinds: BTreeMap<&str, usize> = BTreeMap::new();
     for r in &failed {
         *kinds
             .entry(failure_kind(r.failure.as_deref().unwrap_or("")))
             .or_default() += 1;
     }
-    failures(&panels[2], &kinds).map_err(|e| fail(&e))?;
+    failures(panels.last().expect("three or four panels"), &kinds).map_err(|e| fail(&e))?;
     if drawn > 0 {
         let cells = bottom.split_evenly((rows as usize - 1, 4));
         for (area, run) in cells.iter().zip(&failed) {
@@ -169,7 +186,12 @@ fn histogram(area: &Area, title: &str, values: &[f64], colour: RGBColor) -> Draw
         .x_label_area_size(30)
         .y_label_area_size(40)
         .build_cartesian_2d(lo..hi, 0..top + 1)?;
-    chart.configure_mesh().y_desc("mazes").draw()?;
+    chart
+        .configure_mesh()
+        .x_labels(6)
+        .x_label_formatter(&|x| format!("{x}"))
+        .y_desc("mazes")
+        .draw()?;
     chart.draw_series(counts.iter().enumerate().map(|(i, &n)| {
         let x0 = lo + i as f64 * width;
         Rectangle::new([(x0, 0), (x0 + width, n)], colour.filled())
