@@ -32,10 +32,15 @@ pub struct Config {
     /// so that it does not end outside its line (the tyres' lateral give
     /// and the yaw lag carry the mouse out; thesis §4.3: "the real K
     /// differs from R1/R2").
-    pub turn_inset_um: u32,
+    pub turn_inset_um: i32,
     /// Turn calibration: how far the mouse ends behind the arc's end, µm;
     /// the straight after the arc is that much longer.
     pub turn_lag_um: u32,
+    /// [`Config::turn_inset_um`] for fast-run turns (at the fast-run turn
+    /// speed, from the fast-run table), µm.
+    pub fast_turn_inset_um: i32,
+    /// [`Config::turn_lag_um`] for fast-run turns, µm.
+    pub fast_turn_lag_um: u32,
     /// Continuous 90° turns in the search (else stop and pivot, §4.3).
     pub search_continuous_turns: bool,
     /// Continuous 90° turns in fast runs.

@@ -30,6 +30,8 @@ pub const THESIS: Config = Config {
     turn_straight_um: 25_000,
     turn_inset_um: 900,
     turn_lag_um: 1_200,
+    fast_turn_inset_um: -700,
+    fast_turn_lag_um: 1_100,
     search_continuous_turns: true,
     fast_continuous_turns: true,
     align_um: 31_000,

@@ -89,6 +89,11 @@ fn an_impossible_robot_value_is_named_with_what_was_expected() {
         ("fast_accel: 4000", "fast_accel: 12000", "profiles"),
         ("com_height_mm: 22.0", "com_height_mm: -3.0", "com_height_mm"),
         (
+            "fast_turn_inset_mm: -0.7",
+            "fast_turn_inset_mm: 40.0",
+            "fast_turn_inset_mm",
+        ),
+        (
             "skids_mm: [(45.0, 0.0), (-40.0, 0.0)]",
             "skids_mm: [(-40.0, 0.0)]",
             "skids_mm",

@@ -43,6 +43,16 @@ impl Firmware<'_> {
         }
     }
 
+    /// The turn calibration (inset, lag) of the current run's turn speed,
+    /// µm (a negative inset widens the arc).
+    fn turn_calibration(&self) -> (i64, u64) {
+        if self.fast_table {
+            (self.cfg.fast_turn_inset_um as i64, self.cfg.fast_turn_lag_um as u64)
+        } else {
+            (self.cfg.turn_inset_um as i64, self.cfg.turn_lag_um as u64)
+        }
+    }
+
     /// Whether 90° turns of the current run are continuous (else in place).
     pub(super) fn continuous_turns(&self) -> bool {
         if self.fast_table {
@@ -82,10 +92,8 @@ impl Firmware<'_> {
                 self.queue_arc(mv.turn);
                 // The arc is drawn in by the inset; the straight after it
                 // makes up the inset and the calibrated lag.
-                (cells - 1) * cell
-                    + lead
-                    + self.cfg.turn_inset_um as u64
-                    + self.cfg.turn_lag_um as u64
+                let (inset, lag) = self.turn_calibration();
+                ((cells - 1) * cell + lead + lag).saturating_add_signed(inset)
             }
             (turn, Place::Edge) => {
                 // In place: to the centre (aligned on a front wall), pivot,
@@ -161,8 +169,9 @@ impl Firmware<'_> {
     /// cell's edge: its radius is drawn in by the calibrated inset.
     pub(super) fn queue_arc(&mut self, turn: Rel) {
         let (r1, r2) = self.cfg.turn_radii();
-        let inset = self.cfg.turn_inset_um as u64;
-        let (r1, r2) = (r1.saturating_sub(inset), r2.saturating_sub(inset));
+        let (inset, _) = self.turn_calibration();
+        let drawn_in = |r: u64| r.saturating_add_signed(-inset);
+        let (r1, r2) = (drawn_in(r1), drawn_in(r2));
         let (inner, outer) = (
             self.steps(quarter_circle(r1)).max(1),
             self.steps(quarter_circle(r2)).max(1),

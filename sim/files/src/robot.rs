@@ -172,6 +172,11 @@ pub struct FirmwareParams {
     /// Turn calibration: the straight after an arc this much longer, mm
     /// (the arc ends this far behind).
     pub turn_lag_mm: f64,
+    /// `turn_inset_mm` for fast-run turns (their speed, the fast table);
+    /// negative when the uncalibrated arc ends inside its line.
+    pub fast_turn_inset_mm: f64,
+    /// `turn_lag_mm` for fast-run turns.
+    pub fast_turn_lag_mm: f64,
     /// Continuous 90° turns in the search (false: stop, pivot, go).
     pub search_continuous_turns: bool,
     /// Continuous 90° turns in fast runs.
@@ -239,8 +244,10 @@ impl Robot {
             fast_turn_speed: f.fast_turn_speed,
             pivot_speed: f.pivot_speed,
             turn_straight_um: (f.turn_straight_mm.clamp(0.0, 40.0) * 1000.0).round() as u32,
-            turn_inset_um: (f.turn_inset_mm.max(0.0) * 1000.0).round() as u32,
-            turn_lag_um: (f.turn_lag_mm.max(0.0) * 1000.0).round() as u32,
+            turn_inset_um: (f.turn_inset_mm * 1000.0).round() as i32,
+            turn_lag_um: (f.turn_lag_mm * 1000.0).round() as u32,
+            fast_turn_inset_um: (f.fast_turn_inset_mm * 1000.0).round() as i32,
+            fast_turn_lag_um: (f.fast_turn_lag_mm * 1000.0).round() as u32,
             search_continuous_turns: f.search_continuous_turns,
             fast_continuous_turns: f.fast_continuous_turns,
             align_um: (align_mm * 1000.0).round() as u32,
@@ -427,6 +434,19 @@ impl Robot {
                 "turn_straight_mm",
                 "0 to 40 mm, leaving the inner wheel a turn radius above 0".into(),
             ));
+        }
+        for (name, v) in [
+            ("turn_inset_mm", f.turn_inset_mm),
+            ("fast_turn_inset_mm", f.fast_turn_inset_mm),
+        ] {
+            if !(-10.0..=10.0).contains(&v) {
+                return Err((name, format!("a calibration within ±10 mm, got {v}")));
+            }
+        }
+        for (name, v) in [("turn_lag_mm", f.turn_lag_mm), ("fast_turn_lag_mm", f.fast_turn_lag_mm)] {
+            if !(0.0..=20.0).contains(&v) {
+                return Err((name, format!("a calibration of 0 to 20 mm, got {v}")));
+            }
         }
         let (straight, lateral) = self.planned_accelerations(f, 180.0);
         let limit = self.grip_margin * self.tyre_mu * G;

@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use anyhow::Result;
 use mousetwin::robot::Robot;
 use mousetwin::scene;
-use mousetwin::study::physics_checks::{self, Validation};
+use mousetwin::study::physics_checks::{self, TurnOf, Validation};
 
 /// Check a robot's physics against first principles (turn radius, lateral
 /// and longitudinal slip, lost steps).
@@ -85,11 +85,19 @@ fn print_checks(robot: &Robot, v: &Validation, failures: &[String]) {
     for s in &v.step_trains {
         println!("4. {}: {} steps lost", s.name, s.lost_steps);
     }
-    for (name, arc) in &v.arcs {
+    for (name, turn, arc) in &v.arcs {
         let p = &robot.profiles[name];
+        let (what, inset, lag) = match turn {
+            TurnOf::Search => ("search", ("turn_inset_mm", p.turn_inset_mm), ("turn_lag_mm", p.turn_lag_mm)),
+            TurnOf::FastRun => (
+                "fast-run",
+                ("fast_turn_inset_mm", p.fast_turn_inset_mm),
+                ("fast_turn_lag_mm", p.fast_turn_lag_mm),
+            ),
+        };
         println!(
-            "turn calibration, {name} profile: a search-speed arc ends {:.1} mm outside and {:.1} mm behind its kinematic end, {:.2}° short (robot file: turn_inset_mm {}, turn_lag_mm {})",
-            arc.outside_mm, arc.behind_mm, arc.under_deg, p.turn_inset_mm, p.turn_lag_mm
+            "turn calibration, {name} profile: a {what} arc ends {:.1} mm outside and {:.1} mm behind its kinematic end, {:.2}° short (robot file: {} {}, {} {})",
+            arc.outside_mm, arc.behind_mm, arc.under_deg, inset.0, inset.1, lag.0, lag.1
         );
     }
     for f in failures {

@@ -428,15 +428,26 @@ pub struct ArcOffset {
     pub under_deg: f64,
 }
 
-/// A straight cell at search speed, the firmware's uncalibrated right arc
-/// (its radius, outer wheel at speed, inner eased in and out), and
-/// straight on: the
-/// body against the pulses' kinematic pose 0.25 s after the arc.
-pub fn arc_offset(robot: &Robot, profile: &FirmwareParams) -> ArcOffset {
+/// Which run's turn an arc check drives.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub enum TurnOf {
+    /// The search's: its speed, from the search table.
+    Search,
+    /// A fast run's: the fast-run turn speed, from the fast table.
+    FastRun,
+}
+
+/// A straight cell at the turn's speed, the firmware's uncalibrated right
+/// arc (its radius, outer wheel at speed, inner eased in and out), and
+/// straight on: the body against the pulses' kinematic pose 0.25 s after
+/// the arc.
+pub fn arc_offset(robot: &Robot, profile: &FirmwareParams, turn: TurnOf) -> ArcOffset {
     let cfg = robot.firmware_config(profile, 180, 12.0, 1, 900.0);
     let step = robot.step_m();
-    let rate = cfg.search_speed as f64;
-    let beta = cfg.search_accel as f64;
+    let (rate, beta) = match turn {
+        TurnOf::Search => (cfg.search_speed as f64, cfg.search_accel as f64),
+        TurnOf::FastRun => (cfg.fast_turn_speed as f64, cfg.fast_accel as f64),
+    };
     let (half_cell, half_track) = (
         0.09 - profile.turn_straight_mm / 1000.0,
         robot.track_mm / 2000.0,
@@ -524,8 +535,9 @@ pub struct Validation {
     pub launches: Vec<Launch>,
     /// Step trains beyond the motor and each profile's own.
     pub step_trains: Vec<StepTrain>,
-    /// Where each profile's search-speed arc ends: its turn calibration.
-    pub arcs: Vec<(String, ArcOffset)>,
+    /// Where each profile's search and fast-run arcs end: its turn
+    /// calibrations.
+    pub arcs: Vec<(String, TurnOf, ArcOffset)>,
 }
 
 impl Validation {
@@ -601,7 +613,10 @@ pub fn validate(robot: &Robot) -> Validation {
         arcs: robot
             .profiles
             .iter()
-            .map(|(name, p)| (name.clone(), arc_offset(robot, p)))
+            .flat_map(|(name, p)| {
+                [TurnOf::Search, TurnOf::FastRun]
+                    .map(|turn| (name.clone(), turn, arc_offset(robot, p, turn)))
+            })
             .collect(),
     }
 }
