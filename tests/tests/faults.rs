@@ -179,12 +179,22 @@ fn steps_dropped_for_a_whole_cell_are_seen_by_the_twin_and_often_by_the_firmware
     for at_s in [20.0, 30.0, 60.0, 70.0, 80.0, 90.0] {
         let r = run(dropped_at(at_s, "both", 229), 0);
         // (A run that ends first has fewer pulses left to drop.)
-        assert!((1..=2 * 229).contains(&r.injected.dropped_steps), "{:?}", r.injected);
+        assert!(
+            (1..=2 * 229).contains(&r.injected.dropped_steps),
+            "{:?}",
+            r.injected
+        );
         // The twin sees it off at the next cell edge, unless the firmware
         // stopped itself before it got there.
         match r.mislocalised_s {
-            Some(off) => assert!((at_s..at_s + 2.0).contains(&off), "{at_s} s: off at {off} s"),
-            None => assert!(r.maze_time_s < at_s + 2.0 && r.contacts == 0, "{at_s} s: {r:?}"),
+            Some(off) => assert!(
+                (at_s..at_s + 2.0).contains(&off),
+                "{at_s} s: off at {off} s"
+            ),
+            None => assert!(
+                r.maze_time_s < at_s + 2.0 && r.contacts == 0,
+                "{at_s} s: {r:?}"
+            ),
         }
         let failure = r.failure.clone().expect("never clean");
         if r.contacts == 0 {

@@ -57,7 +57,11 @@ fn sliding_on_a_circle_begins_where_the_turn_unloads_the_inner_wheel() {
     );
     // Without weight transfer both wheels would hold to the wheels' share
     // of the weight (0.956 μ·g): the turn must slide well before.
-    assert!(s.onset_mu_g < share - 0.15, "onset at {:.3} μ·g", s.onset_mu_g);
+    assert!(
+        s.onset_mu_g < share - 0.15,
+        "onset at {:.3} μ·g",
+        s.onset_mu_g
+    );
 }
 
 #[test]
@@ -73,7 +77,10 @@ fn a_launch_below_the_grip_holds_and_one_above_spins_the_wheels() {
     let (mu, k) = (r.tyre_mu, (r.tyre_mu + r.skid_mu) / r.skids_mm[1].0.abs());
     let limit = (mu + k * r.com_ahead_mm) / (1.0 + k * r.com_height_mm) / mu;
     assert!((hard.limit_mu_g - limit).abs() < 1e-12);
-    assert!((hard.body_mu_g - limit).abs() <= 0.05, "{hard:?}, limit {limit:.3}");
+    assert!(
+        (hard.body_mu_g - limit).abs() <= 0.05,
+        "{hard:?}, limit {limit:.3}"
+    );
     // Without weight transfer the tyres would give 0.95 μ·g.
     assert!(hard.body_mu_g < 0.85, "{hard:?}");
 }
@@ -97,11 +104,23 @@ fn the_turn_calibration_in_the_robot_file_is_what_the_twin_measures() {
     use physics_checks::TurnOf;
     for (name, p) in &r.profiles {
         let arc = physics_checks::arc_offset(&r, p, TurnOf::Search);
-        assert!((arc.outside_mm - p.turn_inset_mm).abs() < 0.5, "{name}: {arc:?}");
-        assert!((arc.behind_mm - p.turn_lag_mm).abs() < 0.5, "{name}: {arc:?}");
+        assert!(
+            (arc.outside_mm - p.turn_inset_mm).abs() < 0.5,
+            "{name}: {arc:?}"
+        );
+        assert!(
+            (arc.behind_mm - p.turn_lag_mm).abs() < 0.5,
+            "{name}: {arc:?}"
+        );
         let fast = physics_checks::arc_offset(&r, p, TurnOf::FastRun);
-        assert!((fast.outside_mm - p.fast_turn_inset_mm).abs() < 0.5, "{name}: {fast:?}");
-        assert!((fast.behind_mm - p.fast_turn_lag_mm).abs() < 0.5, "{name}: {fast:?}");
+        assert!(
+            (fast.outside_mm - p.fast_turn_inset_mm).abs() < 0.5,
+            "{name}: {fast:?}"
+        );
+        assert!(
+            (fast.behind_mm - p.fast_turn_lag_mm).abs() < 0.5,
+            "{name}: {fast:?}"
+        );
     }
 }
 

@@ -40,7 +40,11 @@ fn the_default_scene_searches_and_makes_a_clean_fast_run_on_the_plan() {
     assert!(fast.time_s < r.runs[0].time_s);
     // No run beats the least time physics allows on its path.
     let bound = fast.bound_s.expect("a fast run has its bound");
-    assert!(bound > 1.0 && fast.time_s > bound, "{} s, bound {bound} s", fast.time_s);
+    assert!(
+        bound > 1.0 && fast.time_s > bound,
+        "{} s, bound {bound} s",
+        fast.time_s
+    );
 }
 
 #[test]

@@ -87,7 +87,11 @@ fn an_impossible_robot_value_is_named_with_what_was_expected() {
         ("mass_kg: 0.40", "mass_kg: -1.0", "mass_kg"),
         ("tyre_mu: 0.7", "tyre_mu: 0.0", "tyre_mu"),
         ("fast_accel: 4000", "fast_accel: 12000", "profiles"),
-        ("com_height_mm: 22.0", "com_height_mm: -3.0", "com_height_mm"),
+        (
+            "com_height_mm: 22.0",
+            "com_height_mm: -3.0",
+            "com_height_mm",
+        ),
         (
             "fast_turn_inset_mm: -0.7",
             "fast_turn_inset_mm: 40.0",

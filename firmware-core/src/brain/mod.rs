@@ -26,8 +26,8 @@ pub use lost::{LOST_CONFLICTS, RECENT};
 pub use strategy::Strategy;
 
 use crate::flood::{StepMap, Unknown};
-use crate::work::Work;
 use crate::maze::{Cell, CellSet, Dir, MAX_CELLS, Maze, Rel, Side, SizeError};
+use crate::work::Work;
 
 /// Where the search run is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

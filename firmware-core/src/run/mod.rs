@@ -23,9 +23,9 @@ use crate::board::{Board, SENSORS};
 use crate::brain::{Brain, Decision, MotionLimits, Move, Outcome, Phase, SearchConfig};
 use crate::config::{Config, FirmwareError, Tables};
 use crate::maze::Rel;
-use crate::work::Work;
 use crate::motion::motor::{Drive, Motor};
 use crate::motion::queue::{MotionQueue, Segment};
+use crate::work::Work;
 use moves::{End, Place};
 use sensing::Pending;
 

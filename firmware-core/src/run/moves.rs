@@ -47,7 +47,10 @@ impl Firmware<'_> {
     /// µm (a negative inset widens the arc).
     fn turn_calibration(&self) -> (i64, u64) {
         if self.fast_table {
-            (self.cfg.fast_turn_inset_um as i64, self.cfg.fast_turn_lag_um as u64)
+            (
+                self.cfg.fast_turn_inset_um as i64,
+                self.cfg.fast_turn_lag_um as u64,
+            )
         } else {
             (self.cfg.turn_inset_um as i64, self.cfg.turn_lag_um as u64)
         }

@@ -5,9 +5,7 @@
 
 use super::Firmware;
 use crate::board::Board;
-use crate::board::{
-    DIAG_CLOSE, FRONT_EDGE, FRONT_NEAR, SENSORS, SIDE_FAR, SIDE_NEAR, SIDE_NONE,
-};
+use crate::board::{DIAG_CLOSE, FRONT_EDGE, FRONT_NEAR, SENSORS, SIDE_FAR, SIDE_NEAR, SIDE_NONE};
 use crate::brain::Walls;
 use crate::motion::motor::Motor;
 

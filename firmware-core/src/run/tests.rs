@@ -178,7 +178,10 @@ fn motion_the_main_loop_has_not_released_in_time_is_a_stall() {
     assert_eq!(fw.timing().releases, 1);
     fw.poll(&mut hw);
     assert_eq!(fw.timing().releases, 2);
-    assert!(hw.due.iter().all(Option::is_some), "both motors going again");
+    assert!(
+        hw.due.iter().all(Option::is_some),
+        "both motors going again"
+    );
     assert_eq!(fw.timing().stalls, 1);
 }
 

@@ -328,10 +328,9 @@ impl Robot {
             ));
         }
         if self.com_ahead_mm != 0.0
-            && !self
-                .skids_mm
-                .iter()
-                .any(|s| s.0.signum() == self.com_ahead_mm.signum() && s.0.abs() > self.com_ahead_mm.abs())
+            && !self.skids_mm.iter().any(|s| {
+                s.0.signum() == self.com_ahead_mm.signum() && s.0.abs() > self.com_ahead_mm.abs()
+            })
         {
             return Err((
                 "skids_mm",
@@ -443,7 +442,10 @@ impl Robot {
                 return Err((name, format!("a calibration within ±10 mm, got {v}")));
             }
         }
-        for (name, v) in [("turn_lag_mm", f.turn_lag_mm), ("fast_turn_lag_mm", f.fast_turn_lag_mm)] {
+        for (name, v) in [
+            ("turn_lag_mm", f.turn_lag_mm),
+            ("fast_turn_lag_mm", f.fast_turn_lag_mm),
+        ] {
             if !(0.0..=20.0).contains(&v) {
                 return Err((name, format!("a calibration of 0 to 20 mm, got {v}")));
             }

@@ -88,7 +88,11 @@ fn print_checks(robot: &Robot, v: &Validation, failures: &[String]) {
     for (name, turn, arc) in &v.arcs {
         let p = &robot.profiles[name];
         let (what, inset, lag) = match turn {
-            TurnOf::Search => ("search", ("turn_inset_mm", p.turn_inset_mm), ("turn_lag_mm", p.turn_lag_mm)),
+            TurnOf::Search => (
+                "search",
+                ("turn_inset_mm", p.turn_inset_mm),
+                ("turn_lag_mm", p.turn_lag_mm),
+            ),
             TurnOf::FastRun => (
                 "fast-run",
                 ("fast_turn_inset_mm", p.fast_turn_inset_mm),

@@ -47,7 +47,12 @@ impl Support {
             com_ahead: robot.com_ahead_mm / 1000.0,
             com_height: robot.com_height_mm / 1000.0,
             track: robot.track_mm / 1000.0,
-            skids: robot.skids_mm.iter().take(2).map(|s| s.0 / 1000.0).collect(),
+            skids: robot
+                .skids_mm
+                .iter()
+                .take(2)
+                .map(|s| s.0 / 1000.0)
+                .collect(),
         }
     }
 

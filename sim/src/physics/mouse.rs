@@ -204,7 +204,10 @@ impl Mouse {
         };
         let l = self.loads;
         self.wheels = [wheel(1.0, l.wheels[0]), wheel(-1.0, l.wheels[1])];
-        self.skid_points = [skid(self.skids[0], l.skids[0]), skid(self.skids[1], l.skids[1])];
+        self.skid_points = [
+            skid(self.skids[0], l.skids[0]),
+            skid(self.skids[1], l.skids[1]),
+        ];
         self.impulse = [Vector2::zeros(); 4];
         self.slip = [0.0; 2];
         self.slid = [0.0; 2];

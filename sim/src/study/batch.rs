@@ -207,7 +207,11 @@ pub fn run_loaded(
             };
             line.outcome = r.outcome;
             line.runs = r.runs.iter().map(run_line).collect();
-            line.bound_s = r.runs.iter().rfind(|r| r.kind == "fast").and_then(|r| r.bound_s);
+            line.bound_s = r
+                .runs
+                .iter()
+                .rfind(|r| r.kind == "fast")
+                .and_then(|r| r.bound_s);
             line.best_score_s = r.best_score_s;
             line.contacts = r.contacts;
             line.lost_steps = r.lost_steps;
@@ -385,7 +389,8 @@ impl Summary {
         }
         s.mean_search_s = mean(search);
         s.mean_fast_s = mean(fast);
-        s.over_bound = (!ratios.is_empty()).then(|| [quantile(&mut ratios, 0.5), quantile(&mut ratios, 0.9)]);
+        s.over_bound =
+            (!ratios.is_empty()).then(|| [quantile(&mut ratios, 0.5), quantile(&mut ratios, 0.9)]);
         s.median_search_m_s = (!speeds.is_empty()).then(|| quantile(&mut speeds, 0.5));
         s.worst_turns = WorstTurns::of(lines);
         s

@@ -71,13 +71,16 @@ impl Body {
         let drag = self.skid_mu * (loads.skids[0] + loads.skids[1]);
         let along = (self.mass * a + drag) / 2.0;
         let across = self.mass * lateral / 2.0;
-        [-1.0, 1.0].into_iter().zip(loads.wheels).all(|(side, load)| {
-            let k = 1.0 + side * kappa * self.half_track;
-            let torque = along * self.wheel_r + self.rotor * a * k / self.wheel_r;
-            let steps_s = v * k / self.step_m;
-            along.hypot(across) <= self.mu * load
-                && torque.abs() <= self.motor.pull_out(steps_s)
-        })
+        [-1.0, 1.0]
+            .into_iter()
+            .zip(loads.wheels)
+            .all(|(side, load)| {
+                let k = 1.0 + side * kappa * self.half_track;
+                let torque = along * self.wheel_r + self.rotor * a * k / self.wheel_r;
+                let steps_s = v * k / self.step_m;
+                along.hypot(across) <= self.mu * load
+                    && torque.abs() <= self.motor.pull_out(steps_s)
+            })
     }
 
     /// The largest `a` in `[0, hi]` (signed by `sign`) the body holds.
@@ -235,7 +238,11 @@ mod tests {
         let a = r.tyre_mu * crate::robot::G;
         let want = 2.0 * ((2.0 * 0.36 / a).sqrt() - (2.0 * 0.09 / a).sqrt());
         let b = bound(&r, &r.profiles["thesis"], &column(5), 0.18).unwrap();
-        assert!((b.time_s / want - 1.0).abs() < 2e-3, "{} s, want {want} s", b.time_s);
+        assert!(
+            (b.time_s / want - 1.0).abs() < 2e-3,
+            "{} s, want {want} s",
+            b.time_s
+        );
         assert!((b.top_m_s - (2.0 * a * 0.36).sqrt()).abs() < 0.01);
     }
 
@@ -264,6 +271,10 @@ mod tests {
             from_rest(x0, xp) + (vp - vc) / mu_g
         };
         let want = leg(s1, 0.09) + arc / vc + leg(s2, 0.09);
-        assert!((b.time_s / want - 1.0).abs() < 3e-3, "{} s, want {want} s", b.time_s);
+        assert!(
+            (b.time_s / want - 1.0).abs() < 3e-3,
+            "{} s, want {want} s",
+            b.time_s
+        );
     }
 }

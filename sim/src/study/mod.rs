@@ -6,8 +6,8 @@
 //! run's path ([`bound`]).
 
 pub mod batch;
-pub mod bound;
 pub mod bench;
+pub mod bound;
 pub mod compare;
 pub mod physics_checks;
 pub mod report;

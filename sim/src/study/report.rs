@@ -63,8 +63,8 @@ pub fn read(path: &Path) -> anyhow::Result<Vec<BatchRun>> {
                 .and_then(|runs| runs.iter().rfind(|r| r["kind"] == kind))
         };
         let time = |kind: &str| last(kind).and_then(|r| r["time_s"].as_f64());
-        let over_bound = last("fast")
-            .and_then(|r| Some(r["time_s"].as_f64()? / r["bound_s"].as_f64()?));
+        let over_bound =
+            last("fast").and_then(|r| Some(r["time_s"].as_f64()? / r["bound_s"].as_f64()?));
         runs.push(BatchRun {
             path: file.to_string(),
             solvable: v["solvable"].as_bool(),
