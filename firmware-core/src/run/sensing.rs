@@ -15,6 +15,14 @@ use crate::motion::motor::Motor;
 /// ignored.
 pub(super) const DEBOUNCE: u8 = 3;
 
+/// IR periods a sensor's state must hold before and after a change that
+/// fixes the position: [`DEBOUNCE`] for the front (U3), twice that for a
+/// side receiver, whose "no wall" is both its levels reading nothing (each
+/// read every other period). The stop on the front wall is the front's.
+fn hold(sensor: usize) -> u8 {
+    if sensor == 2 { DEBOUNCE } else { 2 * DEBOUNCE }
+}
+
 /// Wall readings (at most 32) whose majority gives the walls at a decision:
 /// those since the side sensors passed the post into the cell about to be
 /// entered (at 200 steps/s about 80 readings, at 0.5 m/s 27), else the
@@ -212,11 +220,8 @@ impl Firmware<'_> {
         for (k, &i) in [0, 2, 4].iter().enumerate() {
             let change = self.state_of(&self.previous, i) != self.state_of(&self.levels, i);
             // Only a change from a state that had held counts: a sensor
-            // coming back from a dropout is not at a post. A side receiver's
-            // "no wall" takes both its levels dropping out, so it must
-            // have held for both levels' reads, DEBOUNCE times each.
-            let hold = if i == 2 { DEBOUNCE } else { 2 * DEBOUNCE };
-            changed[k] = change && self.held[k] >= hold;
+            // coming back from a dropout is not at a post.
+            changed[k] = change && self.held[k] >= hold(i);
             self.held[k] = if change {
                 1
             } else {
@@ -292,14 +297,7 @@ impl Firmware<'_> {
             return;
         }
         p.held += 1;
-        // A side receiver's "no wall" is both its levels reading nothing:
-        // it must hold for both levels' reads, DEBOUNCE times each.
-        let hold = if p.stop || p.sensor == 2 {
-            DEBOUNCE
-        } else {
-            2 * DEBOUNCE
-        };
-        if p.held < hold {
+        if p.held < hold(p.sensor) {
             self.pending = Some(p);
             return;
         }

@@ -172,18 +172,27 @@ impl Mouse {
         self.loads
     }
 
-    /// The contacts at the body's pose, read from rapier, with the loads
-    /// the last step's acceleration leaves on them; friction impulses
-    /// reset.
+    /// The body's pose and velocity, read from rapier, then its contacts.
     fn prepare(&mut self) {
-        let pose = self.world.pose();
-        self.pose = pose;
+        self.read_body();
+        self.place_contacts();
+    }
+
+    /// The body's pose and velocity, read from rapier.
+    fn read_body(&mut self) {
+        self.pose = self.world.pose();
         let ((vx, vy), yaw_rate) = self.world.velocity();
         self.velocity = Vector2::new(vx, vy);
         self.motion = Motion {
             velocity: self.velocity,
             yaw_rate,
         };
+    }
+
+    /// The contacts at the body's pose, with the loads the last step's
+    /// acceleration leaves on them; friction impulses reset.
+    fn place_contacts(&mut self) {
+        let pose = self.pose;
         let com = pose.apply((self.world.com_ahead(), 0.0));
         let (s, c) = pose.heading.sin_cos();
         let roll = Vector2::new(c, s);
@@ -276,13 +285,15 @@ impl Mouse {
         self.world.push((linear.x, linear.y), angular);
         self.world.step();
         let (slip, slid) = (self.slip, self.slid);
-        let ((nvx, nvy), _) = self.world.velocity();
-        let heading = self.world.pose().heading;
-        let (s, c) = heading.sin_cos();
-        let (ax, ay) = ((nvx - vx) / self.dt, (nvy - vy) / self.dt);
+        self.read_body();
+        let (s, c) = self.pose.heading.sin_cos();
+        let (ax, ay) = (
+            (self.velocity.x - vx) / self.dt,
+            (self.velocity.y - vy) / self.dt,
+        );
         let (forward, lateral) = (c * ax + s * ay, -s * ax + c * ay);
         self.accel = (forward, lateral);
-        self.prepare();
+        self.place_contacts();
         StepSample {
             slip,
             slid,

@@ -101,7 +101,10 @@ impl Twin<'_, '_> {
                 self.fw
                     .on_sensors(readings.map(|r| r.detected()), &mut self.board);
                 self.mcu.ir_isr(next);
-                self.last_ir = board::with_codes(readings, &self.fw);
+                if self.events.on() {
+                    // Only the logs show them.
+                    self.last_ir = board::with_codes(readings, &self.fw);
+                }
                 woken = true;
             }
             if self.clock.next_ir == next {
