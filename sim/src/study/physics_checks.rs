@@ -556,7 +556,8 @@ impl Validation {
             }
         }
         let onset = &self.lateral;
-        if !((onset.onset_mu_g - onset.predicted_mu_g).abs() <= FORMULA_MU_G) {
+        let off = (onset.onset_mu_g - onset.predicted_mu_g).abs();
+        if off.is_nan() || off > FORMULA_MU_G {
             out.push(format!(
                 "lateral slip began at {:.3} μ·g, not within {FORMULA_MU_G} of the rigid-body {:.3}",
                 onset.onset_mu_g, onset.predicted_mu_g
@@ -573,7 +574,8 @@ impl Validation {
                     l.peak_slip_m_s
                 ));
             }
-            if must_spin && !((l.body_mu_g - l.limit_mu_g).abs() <= FORMULA_MU_G) {
+            let off = (l.body_mu_g - l.limit_mu_g).abs();
+            if must_spin && (off.is_nan() || off > FORMULA_MU_G) {
                 out.push(format!(
                     "launch at {:.2} μ·g: the body reached {:.3} μ·g, not within {FORMULA_MU_G} of the rigid-body traction limit {:.3}",
                     l.commanded_mu_g, l.body_mu_g, l.limit_mu_g
