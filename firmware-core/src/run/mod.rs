@@ -119,6 +119,12 @@ pub struct Firmware<'t> {
     /// Samples the alignment state of the left, front and right sensors
     /// has held.
     held: [u8; 3],
+    /// The last post face each side sensor (U1, U5) passed on this
+    /// straight: what it sees since, and the odometer then.
+    faces: [Option<(bool, u32)>; 2],
+    /// Posture corrections owed to the heading the side sensors measured
+    /// at a post line (+ to the right).
+    heading_owed: i8,
     decide_now: bool,
     next_move: Option<Move>,
     since_skip: u16,
@@ -201,6 +207,8 @@ impl<'t> Firmware<'t> {
             front_fixed: false,
             pending: None,
             held: [0; 3],
+            faces: [None; 2],
+            heading_owed: 0,
             decide_now: false,
             next_move: None,
             since_skip: u16::MAX,

@@ -84,6 +84,7 @@ impl<'t> Firmware<'t> {
         let m = motor as usize;
         // A change still being confirmed belongs to the segment it was seen in.
         self.pending = None;
+        self.faces = [None; 2];
         self.front_fixed = false;
         match self.queue.take(m) {
             Some(seg) => {

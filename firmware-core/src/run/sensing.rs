@@ -173,9 +173,27 @@ impl Firmware<'_> {
         } else {
             self.request = (want, 1);
         }
-        if want == 0 || self.request.1 < DEBOUNCE || self.since_skip < self.cfg.posture_gap {
+        if self.since_skip < self.cfg.posture_gap {
             return;
         }
+        // A measured heading first: it is what carries the mouse off centre.
+        if self.heading_owed != 0 {
+            let want = self.heading_owed.signum();
+            if self.steer(want) {
+                self.heading_owed -= want;
+            }
+            return;
+        }
+        if want == 0 || self.request.1 < DEBOUNCE {
+            return;
+        }
+        self.steer(want);
+    }
+
+    /// One posture correction: steers left (`want` < 0) or right by one
+    /// step fewer on that side's motor. False if the motor cannot take it
+    /// now.
+    fn steer(&mut self, want: i8) -> bool {
         let motor = if want < 0 { Motor::Left } else { Motor::Right };
         let m = motor as usize;
         // The thesis skips a whole step. Faster than the search speed a
@@ -207,6 +225,7 @@ impl Firmware<'_> {
                 }
             }
         }
+        done
     }
 
     /// On a straight, a side sensor that starts or stops seeing a wall is
@@ -231,6 +250,7 @@ impl Firmware<'_> {
         if !self.both(|s| s.straight && !s.align) {
             return;
         }
+        self.measure_heading(changed);
         for (k, i) in [(0, 0), (2, 4)] {
             if changed[k] {
                 let edge = if self.state_of(&self.levels, i) {
@@ -252,6 +272,46 @@ impl Firmware<'_> {
         {
             self.watch(2, self.cfg.edge_at_front_um, false);
         }
+    }
+
+    /// Both side sensors passing the same post line measure the heading:
+    /// the line across the corridor through both sensors meets the two
+    /// walls `W·tan θ` apart along them (W the corridor's width between
+    /// the walls' faces, whatever the mouse's offset), so the face the
+    /// left sensor reaches that much later than the right one says the
+    /// mouse points θ to the left. Each face counts once it has held as
+    /// long as a position fix needs; the heading is paid back in posture
+    /// corrections (one step of difference between the wheels turns the
+    /// mouse by step/track).
+    fn measure_heading(&mut self, changed: [bool; 3]) {
+        for (side, k, i) in [(0, 0, 0), (1, 2, 4)] {
+            if changed[k] {
+                self.faces[side] = Some((self.state_of(&self.levels, i), self.odometer));
+            }
+        }
+        let (Some((l_sees, l_at)), Some((r_sees, r_at))) = (self.faces[0], self.faces[1]) else {
+            return;
+        };
+        if self.held[0] < hold(0) || self.held[2] < hold(4) {
+            return;
+        }
+        self.faces = [None; 2];
+        let step = self.cfg.step_nm as i64;
+        // A post's near face starts a wall, its far face (a wall's
+        // thickness on) ends one.
+        let wall_nm = (self.cfg.edge_at_wall_start_um - self.cfg.edge_at_wall_end_um) as i64 * 1000;
+        let face = |sees: bool| if sees { 0 } else { wall_nm };
+        // Left later than right: pointing left.
+        let apart_nm = l_at.wrapping_sub(r_at) as i32 as i64 * step - face(l_sees) + face(r_sees);
+        let width_nm = self.cfg.cell_mm as i64 * 1_000_000 - wall_nm;
+        // Beyond about 5° it is not one post line.
+        if apart_nm.abs() * 12 > width_nm {
+            return;
+        }
+        // Corrections = θ / (step/track) = apart·track / (W·step).
+        let track_nm = self.cfg.track_um as i64 * 1000;
+        let owed = apart_nm * track_nm / width_nm;
+        self.heading_owed = ((owed + owed.signum() * step / 2) / step).clamp(-8, 8) as i8;
     }
 
     /// What a sensor's code says for alignment: a wall seen (side

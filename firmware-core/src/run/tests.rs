@@ -231,3 +231,65 @@ fn each_period_reads_one_level_of_each_receiver_on_the_firmwares_schedule() {
     fw.on_sensors(close, &mut hw);
     assert_eq!(fw.levels()[2] & crate::board::FRONT_NEAR, 0);
 }
+
+/// The walls of the first straight at each left-motor step from the
+/// start: the wheels' step difference once the mouse is 250 steps out (a
+/// few IR periods a step, as at search speed), taken after a right-motor
+/// step.
+fn steered_on_first_straight(walls: impl Fn(i64) -> Walls) -> i64 {
+    let tables = Tables::new(&THESIS);
+    let mut fw = corridor_firmware(&tables);
+    let mut hw = MockBoard::new(THESIS.timer_hz);
+    press_start(&mut fw, &mut hw, walls(0));
+    fw.poll(&mut hw);
+    loop {
+        let right_fires = matches!(hw.due, [Some(l), Some(r)] if r < l);
+        assert!(hw.fire_next(&mut fw));
+        if right_fires && hw.steps[0] >= 250 {
+            break;
+        }
+        for _ in 0..4 {
+            let detected = hw.receivers(walls(hw.steps[0]));
+            fw.on_sensors(detected, &mut hw);
+        }
+        fw.poll(&mut hw);
+    }
+    hw.steps[0] - hw.steps[1]
+}
+
+#[test]
+fn side_walls_ending_apart_at_one_post_line_turn_the_mouse_back_square() {
+    let ending = |left_end: i64, right_end: i64| {
+        steered_on_first_straight(|step| Walls {
+            left: step < left_end,
+            front: false,
+            right: step < right_end,
+        })
+    };
+    // Square to the corridor both walls end at the same step: no turn.
+    assert_eq!(ending(60, 60), 0);
+    // The left wall ends 10 steps (7.9 mm) after the right one: across the
+    // 168 mm between the walls the mouse points 2.7° left, which 4 steps
+    // fewer on the right wheel (0.625° each on a 72 mm track) take back.
+    assert_eq!(ending(70, 60), 4);
+    assert_eq!(ending(60, 70), -4);
+    // Two different post lines (a cell apart) are not one measurement.
+    assert_eq!(ending(60, 60 + 229), 0);
+}
+
+#[test]
+fn a_wall_ending_on_one_side_and_starting_on_the_other_measure_the_heading_a_post_apart() {
+    // The left wall ends at a post's far face, the right one (after a gap
+    // from step 20) starts at its near face: square to the corridor they
+    // are a wall (12 mm, 15 steps) apart.
+    let left_ends_right_starts = |left_end: i64, right_start: i64| {
+        steered_on_first_straight(|step| Walls {
+            left: step < left_end,
+            front: false,
+            right: !(20..right_start).contains(&step),
+        })
+    };
+    assert_eq!(left_ends_right_starts(60, 45), 0);
+    // 10 steps more apart: 2.7° left, as above.
+    assert_eq!(left_ends_right_starts(60, 35), 4);
+}
