@@ -285,8 +285,12 @@ impl Firmware<'_> {
     /// mouse by step/track).
     fn measure_heading(&mut self, changed: [bool; 3]) {
         for (side, k, i) in [(0, 0, 0), (1, 2, 4)] {
+            let sees = self.state_of(&self.levels, i);
             if changed[k] {
-                self.faces[side] = Some((self.state_of(&self.levels, i), self.odometer));
+                self.faces[side] = Some((sees, self.odometer));
+            } else if self.faces[side].is_some_and(|(s, _)| s != sees) {
+                // It went back (a dropout, a glint): it was no face.
+                self.faces[side] = None;
             }
         }
         let (Some((l_sees, l_at)), Some((r_sees, r_at))) = (self.faces[0], self.faces[1]) else {

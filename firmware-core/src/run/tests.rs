@@ -233,9 +233,9 @@ fn each_period_reads_one_level_of_each_receiver_on_the_firmwares_schedule() {
 }
 
 /// The walls of the first straight at each left-motor step from the
-/// start: the wheels' step difference once the mouse is 250 steps out (a
-/// few IR periods a step, as at search speed), taken after a right-motor
-/// step.
+/// start: the wheels' step difference once the mouse is 250 steps out (two
+/// IR periods after each motor's step, four a step as at search speed),
+/// taken after a right-motor step.
 fn steered_on_first_straight(walls: impl Fn(i64) -> Walls) -> i64 {
     let tables = Tables::new(&THESIS);
     let mut fw = corridor_firmware(&tables);
@@ -248,7 +248,7 @@ fn steered_on_first_straight(walls: impl Fn(i64) -> Walls) -> i64 {
         if right_fires && hw.steps[0] >= 250 {
             break;
         }
-        for _ in 0..4 {
+        for _ in 0..2 {
             let detected = hw.receivers(walls(hw.steps[0]));
             fw.on_sensors(detected, &mut hw);
         }
@@ -292,4 +292,18 @@ fn a_wall_ending_on_one_side_and_starting_on_the_other_measure_the_heading_a_pos
     assert_eq!(left_ends_right_starts(60, 45), 0);
     // 10 steps more apart: 2.7° left, as above.
     assert_eq!(left_ends_right_starts(60, 35), 4);
+}
+
+#[test]
+fn a_side_wall_missing_for_a_moment_is_no_post_face_for_the_heading() {
+    // The left receiver loses its wall for one step (four periods, a
+    // dropout of both its levels) 10 steps before the right wall ends: it
+    // comes back before a face would have held, so there was no post line
+    // to measure a heading on.
+    let steered = steered_on_first_straight(|step| Walls {
+        left: step != 50,
+        front: false,
+        right: step < 60,
+    });
+    assert_eq!(steered, 0);
 }
