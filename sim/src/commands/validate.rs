@@ -104,6 +104,23 @@ fn print_checks(robot: &Robot, v: &Validation, failures: &[String]) {
             arc.outside_mm, arc.behind_mm, arc.under_deg, inset.0, inset.1, lag.0, lag.1
         );
     }
+    for l in &v.limits {
+        println!(
+            "5. {} profile against the limits (grip margin {:.2} m/s²): fast-run straights {:.2} m/s² ({:.2} of it), turns {:.2} m/s² in the search and {:.2} m/s² in fast runs ({:.2}; the margin at {:.0} steps/s); at {} steps/s the motor needs {:.1} of its {:.1} mN·m (the margin's share of it up to {:.0} steps/s)",
+            l.name,
+            l.margin_m_s2,
+            l.fast_accel_m_s2,
+            l.fast_accel_m_s2 / l.margin_m_s2,
+            l.search_turn_m_s2,
+            l.fast_turn_m_s2,
+            l.fast_turn_m_s2 / l.margin_m_s2,
+            l.turn_speed_at_margin,
+            robot.profiles[&l.name].fast_top_speed,
+            l.accel_torque_mn_m,
+            l.top_speed_pull_out_mn_m,
+            l.top_speed_at_margin
+        );
+    }
     for f in failures {
         println!("FAILED: {f}");
     }

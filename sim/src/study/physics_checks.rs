@@ -21,6 +21,7 @@ use firmware_core::{AccelTable, Motor};
 use serde::Serialize;
 
 use crate::physics::mouse::{Mouse, StepSample};
+use crate::physics::stepper::MotorModel;
 use crate::physics::world::Pose;
 use crate::robot::{FirmwareParams, G, Robot};
 
@@ -538,6 +539,70 @@ pub struct Validation {
     /// Where each profile's search and fast-run arcs end: its turn
     /// calibrations.
     pub arcs: Vec<(String, TurnOf, ArcOffset)>,
+    /// Each profile's motion against the grip margin and the motor.
+    pub limits: Vec<ProfileLimits>,
+}
+
+/// How much of the robot's limits a profile's motion uses.
+#[derive(Clone, Debug, Serialize)]
+pub struct ProfileLimits {
+    /// The profile.
+    pub name: String,
+    /// The grip margin's acceleration, grip_margin·μ·g, m/s².
+    pub margin_m_s2: f64,
+    /// The fast run's straight acceleration, m/s².
+    pub fast_accel_m_s2: f64,
+    /// Lateral acceleration at the centre of a search turn, m/s².
+    pub search_turn_m_s2: f64,
+    /// Lateral acceleration at the centre of a fast-run turn, m/s².
+    pub fast_turn_m_s2: f64,
+    /// The fast-run turn speed at which a turn's centre reaches the grip
+    /// margin (v² / R = grip_margin·μ·g), outer wheel, steps/s.
+    pub turn_speed_at_margin: f64,
+    /// Torque one motor needs to accelerate at the fast-run acceleration
+    /// (half the mass's force at the wheel, and the rotor), mN·m.
+    pub accel_torque_mn_m: f64,
+    /// The pull-out torque at the fast-run top speed, mN·m.
+    pub top_speed_pull_out_mn_m: f64,
+    /// The fastest step rate at which that torque is the grip margin's
+    /// share of the pull-out torque, steps/s.
+    pub top_speed_at_margin: f64,
+}
+
+/// A profile's motion against the grip margin and the pull-out curve.
+pub fn profile_limits(robot: &Robot, name: &str, f: &FirmwareParams) -> ProfileLimits {
+    let step = robot.step_m();
+    // The arc's radius at the axle midpoint and the outer wheel's.
+    let r = (0.09 - f.turn_straight_mm / 1000.0).max(1e-3);
+    let outer = r + robot.track_mm / 2000.0;
+    let centre = |outer_steps: u32| {
+        let v = outer_steps as f64 * step * r / outer;
+        v * v / r
+    };
+    let margin = robot.grip_margin * robot.tyre_mu * G;
+    let outer_at_margin = (margin * r).sqrt() * outer / r / step;
+    let a = f.fast_accel as f64 * step;
+    let wheel = robot.wheel_radius_mm / 1000.0;
+    let torque = robot.mass_kg * a / 2.0 * wheel + robot.motor.rotor_inertia_kg_m2 * a / wheel;
+    let motor = MotorModel::new(&robot.motor);
+    // The fastest step rate (to 10 steps/s) whose pull-out torque is the
+    // acceleration's torque over the grip margin.
+    let top_at_margin = (0..1000)
+        .map(|k| k as f64 * 10.0)
+        .take_while(|&s| motor.pull_out(s) * robot.grip_margin >= torque)
+        .last()
+        .unwrap_or(0.0);
+    ProfileLimits {
+        name: name.to_string(),
+        margin_m_s2: margin,
+        fast_accel_m_s2: a,
+        search_turn_m_s2: centre(f.search_speed),
+        fast_turn_m_s2: centre(f.fast_turn_speed),
+        turn_speed_at_margin: outer_at_margin,
+        accel_torque_mn_m: torque * 1000.0,
+        top_speed_pull_out_mn_m: motor.pull_out(f.fast_top_speed as f64) * 1000.0,
+        top_speed_at_margin: top_at_margin,
+    }
 }
 
 impl Validation {
@@ -619,6 +684,11 @@ pub fn validate(robot: &Robot) -> Validation {
                 [TurnOf::Search, TurnOf::FastRun]
                     .map(|turn| (name.clone(), turn, arc_offset(robot, p, turn)))
             })
+            .collect(),
+        limits: robot
+            .profiles
+            .iter()
+            .map(|(name, p)| profile_limits(robot, name, p))
             .collect(),
     }
 }
