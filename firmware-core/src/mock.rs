@@ -12,7 +12,7 @@ use crate::config::Config;
 use crate::motion::motor::Motor;
 use crate::run::Firmware;
 
-/// The firmware constants the shipped robot file
+/// The firmware constants the shipped robot file's `thesis` profile
 /// (`scenes/robots/thesis-stepper.ron`) gives on a 180 mm maze with one
 /// fast run and a 900 s limit (a test in `tests/`
 /// checks that the two agree).

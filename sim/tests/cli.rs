@@ -480,7 +480,7 @@ fn sweep_runs_each_value_and_plots_fast_time_against_it() {
     let o = mousetwin(&[
         "sweep",
         "--set",
-        "robot.profiles.thesis.fast_top_speed=600,1000",
+        "robot.profiles.fast.fast_top_speed=600,1000",
         "--plot",
         plot.to_str().unwrap(),
     ]);
@@ -493,7 +493,7 @@ fn sweep_runs_each_value_and_plots_fast_time_against_it() {
     let fast = |speed: &str| {
         let l = lines
             .iter()
-            .find(|l| l["params"]["robot.profiles.thesis.fast_top_speed"] == speed)
+            .find(|l| l["params"]["robot.profiles.fast.fast_top_speed"] == speed)
             .unwrap();
         assert_eq!(l["clean"], true, "{l}");
         l["runs"].as_array().unwrap().last().unwrap()["time_s"]

@@ -134,9 +134,41 @@ fn the_whole_validation_passes_on_the_default_robot() {
 #[test]
 fn the_firmware_tests_mock_config_is_what_the_shipped_robot_file_flashes() {
     // firmware-core's unit tests and example run on mock::THESIS; it must
-    // stay the config scenes/robots/thesis-stepper.ron gives (default scene).
+    // stay the config scenes/robots/thesis-stepper.ron's thesis profile
+    // gives (the default scene with that profile).
+    let mut thesis = scene::builtin();
+    thesis.scene.profile = "thesis".into();
     assert_eq!(
-        mousetwin::firmware_config(&scene::builtin()),
+        mousetwin::firmware_config(&thesis),
         firmware_core::mock::THESIS
     );
+}
+
+#[test]
+fn validate_states_each_profiles_use_of_the_grip_margin_and_the_motor() {
+    let r = robot();
+    let p = &r.profiles["thesis"];
+    let l = physics_checks::profile_limits(&r, "thesis", p);
+    let step = 1.8f64.to_radians() * 0.025;
+    let margin = 0.5 * 0.7 * 9.80665;
+    assert!((l.margin_m_s2 - margin).abs() < 1e-9);
+    let a = 4000.0 * step;
+    assert!((l.fast_accel_m_s2 - a).abs() < 1e-9);
+    // Half the mass's force at a 25 mm wheel, and the rotor's 5e-6 kg·m².
+    let torque = 0.4 * a / 2.0 * 0.025 + 5e-6 * a / 0.025;
+    assert!((l.accel_torque_mn_m - torque * 1000.0).abs() < 1e-6);
+    // The curve's 75 mN·m at 1000 steps/s, and its share at the margin:
+    // 2 × 16.3 mN·m is met up to 2080 steps/s (35 at 2000, 22 at 2500).
+    assert!((l.top_speed_pull_out_mn_m - 75.0).abs() < 1e-9);
+    let at = 2000.0 + (35.0 - 2.0 * torque * 1000.0) / (13.0 / 500.0);
+    assert!(
+        (l.top_speed_at_margin - at).abs() <= 10.0,
+        "{l:?} against {at}"
+    );
+    // A 65 mm arc (25 mm straights) with the outer wheel 36 mm further out:
+    // v²/R = margin at the centre.
+    let outer = (margin * 0.065).sqrt() * 0.101 / 0.065 / step;
+    assert!((l.turn_speed_at_margin - outer).abs() < 1e-6);
+    let centre = 200.0 * step * 0.065 / 0.101;
+    assert!((l.fast_turn_m_s2 - centre * centre / 0.065).abs() < 1e-9);
 }

@@ -20,7 +20,7 @@ pub struct Sweep {
     /// Scene file (default: the built-in scene).
     scene: Option<PathBuf>,
     /// A parameter and its values, as the RON files name it, e.g.
-    /// robot.profiles.thesis.fast_top_speed=600,800,1000 or scene.seed=1,2,3; repeat for a
+    /// robot.profiles.fast.fast_top_speed=600,800,1000 or scene.seed=1,2,3; repeat for a
     /// cross product.
     #[arg(long = "set", required = true, value_name = "NAME=V1,V2,...")]
     set: Vec<Param>,
