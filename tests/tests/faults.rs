@@ -140,13 +140,12 @@ fn a_wall_receiver_that_sticks_during_the_search_stops_the_mouse_safely() {
 fn a_diagonal_receiver_stuck_on_never_puts_the_mouse_into_a_wall() {
     // A stuck "too close on the left" is believed only while the left
     // wall reads near, so the mouse rides 8 mm right of the centre line,
-    // where the left wall reads far and pulls it back. It reaches the goal;
-    // the heading swings of up to 12° that this costs mislocalise it on the
-    // way back, and the firmware then stops itself (a session-5 firmware
-    // finished this run cleanly; docs/faults.md).
+    // where the left wall reads far and pulls it back. The heading swings
+    // this costs (up to 12°, which mislocalised the session-6 firmware on
+    // its way back) are taken out at the post lines: the run is clean.
     let r = run(stuck("U2", true, 20.0), 0);
-    assert_eq!(r.runs.first().map(|run| run.kind), Some("search"));
-    assert_stopped_safely(&r, &["stuck", "lost"]);
+    assert!(r.injected.stuck_samples > 0);
+    assert_clean(&r);
 }
 
 /// `steps` pulses to `motor` dropped 20 s into the search.
