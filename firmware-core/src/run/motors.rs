@@ -59,6 +59,10 @@ impl<'t> Firmware<'t> {
         self.place = Place::Centre;
         self.residual_nm = 0;
         self.fast_table = false;
+        // Halted for the start key: a heading measured before is not the
+        // one the handler set the mouse down with.
+        self.faces = [None; 2];
+        self.heading_owed = 0;
     }
 
     pub(super) fn table(&self) -> &'t AccelTable {

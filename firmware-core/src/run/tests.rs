@@ -307,3 +307,29 @@ fn a_side_wall_missing_for_a_moment_is_no_post_face_for_the_heading() {
     });
     assert_eq!(steered, 0);
 }
+
+#[test]
+fn the_start_key_forgets_a_heading_still_owed() {
+    let tables = Tables::new(&THESIS);
+    let mut fw = corridor_firmware(&tables);
+    let mut hw = MockBoard::new(THESIS.timer_hz);
+    press_start(&mut fw, &mut hw, CORRIDOR);
+    fw.poll(&mut hw);
+    // The left wall ends 10 steps after the right one: 4 corrections owed.
+    while fw.heading_owed == 0 {
+        assert!(hw.fire_next(&mut fw));
+        let walls = Walls {
+            left: hw.steps[0] < 70,
+            front: false,
+            right: hw.steps[0] < 60,
+        };
+        for _ in 0..2 {
+            let detected = hw.receivers(walls);
+            fw.on_sensors(detected, &mut hw);
+        }
+        assert!(hw.steps[0] < 100, "no heading measured");
+    }
+    // The handler picks the mouse up and sets it down at the start.
+    fw.start(&mut hw);
+    assert_eq!(fw.heading_owed, 0);
+}
