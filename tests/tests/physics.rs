@@ -103,24 +103,14 @@ fn the_turn_calibration_in_the_robot_file_is_what_the_twin_measures() {
     let r = robot();
     use physics_checks::TurnOf;
     for (name, p) in &r.profiles {
-        let arc = physics_checks::arc_offset(&r, p, TurnOf::Search);
-        assert!(
-            (arc.outside_mm - p.turn_inset_mm).abs() < 0.5,
-            "{name}: {arc:?}"
-        );
-        assert!(
-            (arc.behind_mm - p.turn_lag_mm).abs() < 0.5,
-            "{name}: {arc:?}"
-        );
-        let fast = physics_checks::arc_offset(&r, p, TurnOf::FastRun);
-        assert!(
-            (fast.outside_mm - p.fast_turn_inset_mm).abs() < 0.5,
-            "{name}: {fast:?}"
-        );
-        assert!(
-            (fast.behind_mm - p.fast_turn_lag_mm).abs() < 0.5,
-            "{name}: {fast:?}"
-        );
+        for (turn, inset, lag) in [
+            (TurnOf::Search, p.turn_inset_mm, p.turn_lag_mm),
+            (TurnOf::FastRun, p.fast_turn_inset_mm, p.fast_turn_lag_mm),
+        ] {
+            let arc = physics_checks::arc_offset(&r, p, turn);
+            assert!((arc.outside_mm - inset).abs() < 0.5, "{name}: {arc:?}");
+            assert!((arc.behind_mm - lag).abs() < 0.5, "{name}: {arc:?}");
+        }
     }
 }
 

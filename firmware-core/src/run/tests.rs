@@ -232,21 +232,24 @@ fn each_period_reads_one_level_of_each_receiver_on_the_firmwares_schedule() {
     assert_eq!(fw.levels()[2] & crate::board::FRONT_NEAR, 0);
 }
 
-/// The walls of the first straight at each left-motor step from the
-/// start: the wheels' step difference once the mouse is 250 steps out (two
-/// IR periods after each motor's step, four a step as at search speed),
-/// taken after a right-motor step.
-fn steered_on_first_straight(walls: impl Fn(i64) -> Walls) -> i64 {
-    let tables = Tables::new(&THESIS);
-    let mut fw = corridor_firmware(&tables);
+/// Drives the first straight with the walls at each left-motor step from
+/// the start (two IR periods after each motor's step, four a step as at
+/// search speed) until `done` says so after a step (its last argument:
+/// that step was the right motor's).
+fn drive_first_straight<'t>(
+    tables: &'t Tables,
+    walls: impl Fn(i64) -> Walls,
+    done: impl Fn(&Firmware, &MockBoard, bool) -> bool,
+) -> (Firmware<'t>, MockBoard) {
+    let mut fw = corridor_firmware(tables);
     let mut hw = MockBoard::new(THESIS.timer_hz);
     press_start(&mut fw, &mut hw, walls(0));
     fw.poll(&mut hw);
     loop {
         let right_fires = matches!(hw.due, [Some(l), Some(r)] if r < l);
         assert!(hw.fire_next(&mut fw));
-        if right_fires && hw.steps[0] >= 250 {
-            break;
+        if done(&fw, &hw, right_fires) {
+            return (fw, hw);
         }
         for _ in 0..2 {
             let detected = hw.receivers(walls(hw.steps[0]));
@@ -254,6 +257,13 @@ fn steered_on_first_straight(walls: impl Fn(i64) -> Walls) -> i64 {
         }
         fw.poll(&mut hw);
     }
+}
+
+/// The wheels' step difference once the mouse is 250 steps out on the
+/// first straight with these walls, taken after a right-motor step.
+fn steered_on_first_straight(walls: impl Fn(i64) -> Walls) -> i64 {
+    let tables = Tables::new(&THESIS);
+    let (_, hw) = drive_first_straight(&tables, walls, |_, hw, right| right && hw.steps[0] >= 250);
     hw.steps[0] - hw.steps[1]
 }
 
@@ -311,24 +321,16 @@ fn a_side_wall_missing_for_a_moment_is_no_post_face_for_the_heading() {
 #[test]
 fn the_start_key_forgets_a_heading_still_owed() {
     let tables = Tables::new(&THESIS);
-    let mut fw = corridor_firmware(&tables);
-    let mut hw = MockBoard::new(THESIS.timer_hz);
-    press_start(&mut fw, &mut hw, CORRIDOR);
-    fw.poll(&mut hw);
     // The left wall ends 10 steps after the right one: 4 corrections owed.
-    while fw.heading_owed == 0 {
-        assert!(hw.fire_next(&mut fw));
-        let walls = Walls {
-            left: hw.steps[0] < 70,
-            front: false,
-            right: hw.steps[0] < 60,
-        };
-        for _ in 0..2 {
-            let detected = hw.receivers(walls);
-            fw.on_sensors(detected, &mut hw);
-        }
-        assert!(hw.steps[0] < 100, "no heading measured");
-    }
+    let walls = |step| Walls {
+        left: step < 70,
+        front: false,
+        right: step < 60,
+    };
+    let (mut fw, mut hw) = drive_first_straight(&tables, walls, |fw, hw, _| {
+        fw.heading_owed != 0 || hw.steps[0] >= 100
+    });
+    assert_ne!(fw.heading_owed, 0, "no heading measured");
     // The handler picks the mouse up and sets it down at the start.
     fw.start(&mut hw);
     assert_eq!(fw.heading_owed, 0);

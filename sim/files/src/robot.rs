@@ -264,13 +264,18 @@ impl Robot {
     /// The peak accelerations profile `f` asks for in a maze of `cell_mm`
     /// pitch, m/s²: (straight, lateral in a turn).
     pub fn planned_accelerations(&self, f: &FirmwareParams, cell_mm: f64) -> (f64, f64) {
-        let step = self.step_m();
-        let straight = f.fast_accel.max(f.search_accel) as f64 * step;
+        let straight = f.fast_accel.max(f.search_accel) as f64 * self.step_m();
+        let outer = f.fast_turn_speed.max(f.search_speed) as f64;
+        (straight, self.turn_lateral_m_s2(f, outer, cell_mm))
+    }
+
+    /// The lateral acceleration v²/R at the axle midpoint of profile `f`'s
+    /// continuous turn (radius half a cell less its straights) with the
+    /// outer wheel at `outer_steps_s`, in a maze of `cell_mm` pitch, m/s².
+    pub fn turn_lateral_m_s2(&self, f: &FirmwareParams, outer_steps_s: f64, cell_mm: f64) -> f64 {
         let r = (cell_mm / 2.0 - f.turn_straight_mm) / 1000.0;
-        let (r1, r2) = (r - self.track_mm / 2000.0, r + self.track_mm / 2000.0);
-        let outer = f.fast_turn_speed.max(f.search_speed) as f64 * step;
-        let centre = outer * (r1 + r2) / (2.0 * r2);
-        (straight, centre * centre / r)
+        let centre = outer_steps_s * self.step_m() * r / (r + self.track_mm / 2000.0);
+        centre * centre / r
     }
 
     /// The first field that breaks a rule, with what was expected.

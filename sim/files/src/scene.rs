@@ -73,13 +73,10 @@ pub struct Loaded {
 }
 
 impl Loaded {
-    /// The firmware profile the scene flashes (checked at load).
+    /// The firmware profile the scene flashes (checked at load, by
+    /// [`check_profile`]).
     pub fn firmware(&self) -> &FirmwareParams {
-        self.robot
-            .profiles
-            .get(&self.scene.profile)
-            .or_else(|| self.robot.profiles.values().next())
-            .expect("a robot has a profile (checked)")
+        &self.robot.profiles[&self.scene.profile]
     }
 }
 

@@ -571,17 +571,11 @@ pub struct ProfileLimits {
 
 /// A profile's motion against the grip margin and the pull-out curve.
 pub fn profile_limits(robot: &Robot, name: &str, f: &FirmwareParams) -> ProfileLimits {
-    let step = robot.step_m();
-    // The arc's radius at the axle midpoint and the outer wheel's.
-    let r = (0.09 - f.turn_straight_mm / 1000.0).max(1e-3);
-    let outer = r + robot.track_mm / 2000.0;
-    let centre = |outer_steps: u32| {
-        let v = outer_steps as f64 * step * r / outer;
-        v * v / r
-    };
+    let centre = |outer_steps: u32| robot.turn_lateral_m_s2(f, outer_steps as f64, 180.0);
     let margin = robot.grip_margin * robot.tyre_mu * G;
-    let outer_at_margin = (margin * r).sqrt() * outer / r / step;
-    let a = f.fast_accel as f64 * step;
+    // v²/R grows with the square of the wheels' speed.
+    let outer_at_margin = (margin / robot.turn_lateral_m_s2(f, 1.0, 180.0)).sqrt();
+    let a = f.fast_accel as f64 * robot.step_m();
     let wheel = robot.wheel_radius_mm / 1000.0;
     let torque = robot.mass_kg * a / 2.0 * wheel + robot.motor.rotor_inertia_kg_m2 * a / wheel;
     let motor = MotorModel::new(&robot.motor);
