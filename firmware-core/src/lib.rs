@@ -17,6 +17,8 @@
 //!   of steps, the motion queue.
 //! - [`run`]: the run state machine (search, fast runs, the way home, the
 //!   touch), the moves' geometry and the sensing.
+//! - [`navigator`]: the seam through which a host on a serial link may
+//!   choose the search's moves instead of the brain.
 //! - [`work`]: the main loop's work counter (the twin's MCU time).
 //! - [`mock`]: a mock board for tests and examples.
 #![no_std]
@@ -30,6 +32,7 @@ pub mod flood;
 pub mod maze;
 pub mod mock;
 pub mod motion;
+pub mod navigator;
 pub mod run;
 pub mod work;
 
@@ -43,6 +46,7 @@ pub use flood::{StepMap, UNREACHABLE, Unknown};
 pub use maze::{Cell, CellSet, Dir, MAX_SIDE, Maze, Rel, Side};
 pub use motion::accel::AccelTable;
 pub use motion::motor::Motor;
+pub use navigator::Navigator;
 pub use run::{Firmware, RunState, Timing};
 pub use work::Work;
 

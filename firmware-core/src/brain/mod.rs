@@ -70,6 +70,9 @@ pub enum Outcome {
     /// check; the brain never ends so): it was not driven, the motion
     /// already queued runs out, and the run ends.
     QueueFull,
+    /// A [`crate::Navigator`] ended the run (the run state machine's
+    /// outcome; the brain's own search never ends so).
+    Navigated,
 }
 
 impl Outcome {
@@ -82,6 +85,7 @@ impl Outcome {
             Outcome::Lost => "lost",
             Outcome::SensorFault => "sensor fault",
             Outcome::QueueFull => "motion queue full",
+            Outcome::Navigated => "ended by the navigator",
         }
     }
 }
@@ -367,6 +371,18 @@ impl Brain {
             }
         }
         Decision::Finished(Outcome::Stuck)
+    }
+
+    /// A move chosen by a [`crate::Navigator`] instead of the brain: out
+    /// of the cell by `rel`, one cell, as [`Brain::decide`] would have
+    /// gone (the position updated); into a wall the brain knows,
+    /// [`Outcome::Stuck`]. While the brain finds itself lost it refuses
+    /// ([`Outcome::Lost`]) as its own search would.
+    pub fn navigate(&mut self, rel: Rel) -> Decision {
+        if self.lost {
+            return Decision::Finished(Outcome::Lost);
+        }
+        self.go(rel)
     }
 
     /// The mouse turned in place by `rel` (at rest in a cell).

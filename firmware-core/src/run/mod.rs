@@ -25,6 +25,7 @@ use crate::config::{Config, FirmwareError, Tables};
 use crate::maze::Rel;
 use crate::motion::motor::{Drive, Motor};
 use crate::motion::queue::{MotionQueue, Segment};
+use crate::navigator::Navigator;
 use crate::work::Work;
 use moves::{End, Place};
 use sensing::Pending;
@@ -302,7 +303,7 @@ impl<'t> Firmware<'t> {
     }
 
     /// The start, once the vote at rest is full: the walls read, then off.
-    fn set_off<B: Board>(&mut self, hw: &mut B) {
+    fn set_off<B: Board>(&mut self, hw: &mut B, nav: Option<&mut dyn Navigator>) {
         let walls = self.read_walls();
         if !walls.left || !walls.right || walls.front {
             self.halt(hw);
@@ -327,7 +328,7 @@ impl<'t> Firmware<'t> {
             }
         }
         self.state = RunState::Search;
-        self.decide(hw);
+        self.decide(hw, nav);
     }
 
     /// One pass of the main loop: the motion the last pass decided is
@@ -335,6 +336,17 @@ impl<'t> Firmware<'t> {
     /// motion waits for the next pass: on the board that is at once, in
     /// the twin after the work's MCU time).
     pub fn poll<B: Board>(&mut self, hw: &mut B) {
+        self.poll_with(hw, None);
+    }
+
+    /// [`Firmware::poll`] on a navigated run: the search's moves come from
+    /// `nav` instead of the brain (see [`crate::navigator`]); the run ends
+    /// when it says so, with no fast runs of the firmware's own.
+    pub fn poll_navigated<B: Board>(&mut self, hw: &mut B, nav: &mut dyn Navigator) {
+        self.poll_with(hw, Some(nav));
+    }
+
+    fn poll_with<B: Board>(&mut self, hw: &mut B, mut nav: Option<&mut dyn Navigator>) {
         if self.queue.held() {
             self.release(hw);
         }
@@ -343,10 +355,14 @@ impl<'t> Firmware<'t> {
                 return;
             }
             self.starting = false;
-            self.set_off(hw);
+            let again: Option<&mut dyn Navigator> = match nav {
+                Some(ref mut n) => Some(&mut **n),
+                None => None,
+            };
+            self.set_off(hw, again);
         }
         if core::mem::take(&mut self.decide_now) {
-            self.decide(hw);
+            self.decide(hw, nav);
         }
         let idle = self.current.iter().all(Option::is_none) && self.queue.is_empty();
         if !idle {
@@ -383,9 +399,9 @@ impl<'t> Firmware<'t> {
 
     /// A decision point: the mouse is about to enter a cell, whose walls
     /// the sensors see now.
-    fn decide<B: Board>(&mut self, hw: &mut B) {
+    fn decide<B: Board>(&mut self, hw: &mut B, nav: Option<&mut dyn Navigator>) {
         match self.state {
-            RunState::Search => self.decide_search(),
+            RunState::Search => self.decide_search(nav),
             RunState::FastRun | RunState::Returning => self.decide_on_plan(),
             _ => {}
         }
@@ -394,9 +410,16 @@ impl<'t> Firmware<'t> {
 
     /// [`RunState::Search`]: the brain senses the cell and chooses the
     /// next move, or ends the search.
-    fn decide_search(&mut self) {
+    fn decide_search(&mut self, nav: Option<&mut dyn Navigator>) {
         self.brain.sense(self.read_walls());
-        match self.brain.decide() {
+        let decision = match nav {
+            None => self.brain.decide(),
+            Some(nav) => match nav.next_move(&self.brain) {
+                Some(rel) => self.brain.navigate(rel),
+                None => Decision::Finished(Outcome::Navigated),
+            },
+        };
+        match decision {
             Decision::Go(mv) => self.queue_move(mv, End::Cruise),
             Decision::Finished(outcome @ (Outcome::Lost | Outcome::Stuck)) => {
                 // The map contradicts itself or the sensors: where the
