@@ -17,6 +17,7 @@
 pub mod grid;
 pub mod log;
 pub mod maze;
+pub mod mms;
 pub mod physics;
 pub mod study;
 pub mod twin;

@@ -7,7 +7,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use commands::{batch, bench, compare, maze, report, run, solve, sweep, validate};
+use commands::{batch, bench, compare, maze, mms, report, run, solve, sweep, validate};
 
 /// Digital twin of a stepper-motor micromouse.
 #[derive(Parser)]
@@ -28,6 +28,8 @@ enum Command {
     Validate(validate::Validate),
     Maze(maze::MazeCmd),
     Bench(bench::Bench),
+    Mms(mms::Mms),
+    MmsMouse(mms::MmsMouse),
 }
 
 fn main() -> ExitCode {
@@ -48,6 +50,8 @@ fn main() -> ExitCode {
         Command::Validate(c) => c.run(),
         Command::Maze(c) => c.run(),
         Command::Bench(c) => c.run(),
+        Command::Mms(c) => c.run(),
+        Command::MmsMouse(c) => c.run(),
     };
     result.unwrap_or_else(|e| {
         eprintln!("error: {e:#}");

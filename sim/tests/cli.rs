@@ -1,43 +1,11 @@
 //! The `mousetwin` command line, run as a user runs it.
 
+mod common;
+
 use std::path::PathBuf;
-use std::process::{Command, Output};
+use std::process::Command;
 
-fn mousetwin(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_mousetwin"))
-        .args(args)
-        .output()
-        .expect("runs")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-/// `../shared/mazes/classic`: a failure under CI (which has it), elsewhere
-/// None with a notice past the test harness's capture.
-fn shared_classic() -> Option<PathBuf> {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/mazes/classic");
-    if dir.is_dir() {
-        return Some(dir);
-    }
-    assert!(
-        std::env::var_os("CI").is_none(),
-        "{} is absent, and CI has it",
-        dir.display()
-    );
-    use std::io::Write;
-    let _ = writeln!(
-        std::io::stderr(),
-        "notice: {} is absent; skipping",
-        dir.display()
-    );
-    None
-}
+use common::{mousetwin, shared, stderr, stdout};
 
 fn temp(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("mousetwin-cli-{}-{name}", std::process::id()));
@@ -164,7 +132,7 @@ fn generate_validate_convert_and_compare_work_together() {
 
 #[test]
 fn compare_on_the_shared_classic_mazes_reports_two_unsolvable() {
-    let Some(dir) = shared_classic() else {
+    let Some(dir) = shared("classic") else {
         return;
     };
     let o = mousetwin(&[
@@ -525,7 +493,7 @@ fn sweep_runs_each_value_and_plots_fast_time_against_it() {
 #[test]
 fn output_cut_short_by_a_closed_pipe_ends_quietly() {
     use std::io::Read;
-    let Some(dir) = shared_classic() else {
+    let Some(dir) = shared("classic") else {
         return;
     };
     // About a megabyte of JSON, far more than a pipe holds.

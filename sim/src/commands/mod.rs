@@ -7,6 +7,7 @@ pub mod batch;
 pub mod bench;
 pub mod compare;
 pub mod maze;
+pub mod mms;
 pub mod parallel;
 pub mod report;
 pub mod run;

@@ -66,6 +66,7 @@ impl Run {
                 recorders,
                 stop,
                 turns: self.turns,
+                ..Default::default()
             },
         )?;
         logs.finish()?;

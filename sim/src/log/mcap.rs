@@ -33,6 +33,7 @@ use foxglove::Encode;
 use foxglove::messages as fg;
 
 use crate::log::record::{Event, Frame, Level, Recorder, RunInfo, known_wall_segments, level_rgb};
+use crate::mms::annotations::{Annotations, mouse_wall_segments, rgb};
 use crate::physics::world::{CELL_M, Pose, WALL_M};
 
 /// Step rates, rim speeds, slip and accelerations at one frame: the
@@ -64,6 +65,7 @@ enum Topic {
     Walls,
     StepMap,
     Events,
+    Annotations,
 }
 
 /// An MCAP log being written.
@@ -365,6 +367,7 @@ impl McapLog {
             self.channel::<fg::SceneUpdate>("/firmware/walls")?,
             self.channel::<fg::Grid>("/firmware/step_map")?,
             self.channel::<fg::Log>("/events")?,
+            self.channel::<fg::SceneUpdate>("/mouse/annotations")?,
         ];
         Ok(())
     }
@@ -520,6 +523,52 @@ impl Recorder for McapLog {
                 level: level as i32,
                 message,
                 name: "mousetwin".into(),
+                ..Default::default()
+            },
+        );
+    }
+
+    fn annotations(&mut self, t_s: f64, notes: &Annotations) {
+        let mut view = entity(t_s, "maze", "annotations");
+        let cell = |x: i32, y: i32| ((x as f64 + 0.5) * CELL_M, (y as f64 + 0.5) * CELL_M);
+        view.cubes = notes
+            .colors
+            .iter()
+            .map(|(&(x, y), &c)| {
+                let [r, g, b] = rgb(c).map(|v| v as f64 / 255.0);
+                let (cx, cy) = cell(x, y);
+                fg::CubePrimitive {
+                    pose: at(cx, cy),
+                    size: v3(CELL_M * 0.8, CELL_M * 0.8, 0.002),
+                    color: rgba(r, g, b, 0.4),
+                }
+            })
+            .collect();
+        view.texts = notes
+            .texts
+            .iter()
+            .map(|(&(x, y), text)| {
+                let (cx, cy) = cell(x, y);
+                fg::TextPrimitive {
+                    pose: at(cx, cy),
+                    billboard: true,
+                    font_size: 12.0,
+                    scale_invariant: true,
+                    color: rgba(0.1, 0.1, 0.1, 1.0),
+                    text: text.clone(),
+                }
+            })
+            .collect();
+        view.lines = vec![line_list(
+            &mouse_wall_segments(notes),
+            WALL_M / 3.0,
+            rgba(0.55, 0.15, 0.67, 1.0),
+        )];
+        self.write(
+            Topic::Annotations,
+            t_s,
+            &fg::SceneUpdate {
+                entities: vec![view],
                 ..Default::default()
             },
         );

@@ -5,6 +5,7 @@
 use firmware_core::{Maze, StepMap};
 
 use crate::mazefile::MazeFile;
+use crate::mms::annotations::Annotations;
 use crate::physics::ir::Reading;
 use crate::physics::world::Pose;
 use crate::robot::Robot;
@@ -171,6 +172,9 @@ pub trait Recorder {
     fn steps(&mut self, t_s: f64, maze: &Maze, map: &StepMap);
     /// An event.
     fn event(&mut self, t_s: f64, event: &Event);
+    /// The cells as an mms mouse annotated them (`mousetwin mms`), when
+    /// they have changed: its own view of the maze beside the firmware's.
+    fn annotations(&mut self, t_s: f64, notes: &Annotations);
     /// Ends the log and writes what remains; the first error met, if any.
     fn finish(&mut self) -> anyhow::Result<()>;
 }

@@ -6,7 +6,7 @@
 //! Physics steps at a fixed rate between them; the rotors are integrated
 //! up to each step pulse so that every pulse lands on its tick.
 
-use firmware_core::Motor;
+use firmware_core::{Motor, Navigator};
 
 use super::{Twin, board};
 use crate::log::record::Event;
@@ -65,7 +65,7 @@ impl Twin<'_, '_> {
     /// Fires every interrupt due up to `end`, in tick order: the motors'
     /// timers, then the IR burst and the IR interrupt that reads an
     /// earlier one; then the main loop if it is free and has been woken.
-    pub(super) fn interrupts_until(&mut self, end: u64) {
+    pub(super) fn interrupts_until(&mut self, end: u64, mut nav: Option<&mut dyn Navigator>) {
         loop {
             let next = [
                 self.board.due[0],
@@ -120,7 +120,10 @@ impl Twin<'_, '_> {
                 self.clock.next_ir += self.clock.ir_ticks;
             }
             if woken && self.mcu.free(next) {
-                self.fw.poll(&mut self.board);
+                match nav {
+                    Some(ref mut n) => self.fw.poll_navigated(&mut self.board, &mut **n),
+                    None => self.fw.poll(&mut self.board),
+                }
                 self.mcu.ran(&self.fw, next);
             }
         }

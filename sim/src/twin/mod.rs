@@ -19,15 +19,17 @@ pub mod report;
 pub mod turns;
 pub mod watch;
 
+use std::cell::RefCell;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use firmware_core::{Dir, Firmware, Outcome, RunState, Side, Tables};
+use firmware_core::{Dir, Firmware, Navigator, Outcome, RunState, Side, Tables};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 pub use report::{RunReport, TwinReport};
 
 use crate::log::record::{Event, Recorder, RunInfo};
+use crate::mms::annotations::Annotations;
 use crate::physics::ir::{IrSensors, Reading};
 use crate::physics::mouse::Mouse;
 use crate::physics::world::{Pose, cell_pose};
@@ -66,6 +68,12 @@ pub struct Options<'a> {
     /// Measure every turn of every run (see [`turns`]): the report's
     /// `turns`, and a `turn:` event in the logs.
     pub turns: bool,
+    /// The search's moves from this navigator instead of the firmware's
+    /// brain (`mousetwin mms --physics`); run the scene with no fast runs.
+    pub navigator: Option<&'a mut dyn Navigator>,
+    /// The cells as an mms mouse annotated them, written to the logs
+    /// whenever they change.
+    pub annotations: Option<&'a RefCell<Annotations>>,
 }
 
 /// Runs the scene's competition in the physics twin.
@@ -136,6 +144,7 @@ pub fn run_with(loaded: &Loaded, mut options: Options) -> Result<TwinReport, Twi
         start_pose: pose,
         mu_g: robot.tyre_mu * crate::robot::G,
         step_index: 0,
+        notes_logged: 0,
     };
     twin.power_up();
     while !twin.judge.at_rest() && twin.report.failure.is_none() {
@@ -201,6 +210,8 @@ struct Twin<'a, 't> {
     mu_g: f64,
     /// Physics steps made.
     step_index: u64,
+    /// The version of the mouse's annotations last logged.
+    notes_logged: u64,
 }
 
 impl Twin<'_, '_> {
@@ -218,7 +229,11 @@ impl Twin<'_, '_> {
     fn step(&mut self, options: &mut Options) -> bool {
         let scene = &self.loaded.scene;
         let end = self.clock.step_end(self.board.now);
-        self.interrupts_until(end);
+        let nav: Option<&mut dyn Navigator> = match options.navigator {
+            Some(ref mut n) => Some(&mut **n),
+            None => None,
+        };
+        self.interrupts_until(end, nav);
         self.board.now = end;
         self.board
             .mouse
@@ -258,6 +273,15 @@ impl Twin<'_, '_> {
             let (fw, board) = (&self.fw, &self.board);
             self.logger
                 .frame(input, fw, board, &mut options.recorders, &mut self.events);
+            if let Some(notes) = options.annotations {
+                let notes = notes.borrow();
+                if notes.version != self.notes_logged {
+                    self.notes_logged = notes.version;
+                    for r in options.recorders.iter_mut() {
+                        r.annotations(t, &notes);
+                    }
+                }
+            }
         }
         let slip = sample.slip[0].max(sample.slip[1]);
         if let Some(turns) = &mut self.turns {

@@ -156,6 +156,8 @@ impl TwinReport {
                     Some("the search ended without entering the goal".into())
                 }
                 Some(Outcome::Solved) => None,
+                // A navigator's run ends when it says so.
+                Some(Outcome::Navigated) => None,
                 Some(Outcome::SensorFault) => Some(
                     "the search ended: sensor fault (at the start key the sensors did not see walls \
                      left and right and an opening ahead, as the rules build the start cell: a \

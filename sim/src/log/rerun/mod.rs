@@ -28,6 +28,7 @@ use rerun::blueprint::{
 use rerun::{RecordingStream, RecordingStreamBuilder};
 
 use crate::log::record::{Event, Frame, Level, Recorder, RunInfo, known_wall_segments};
+use crate::mms::annotations::{Annotations, mouse_wall_segments, rgb};
 use crate::physics::world::{CELL_M, WALL_M};
 
 /// Where a Rerun recording goes.
@@ -369,6 +370,43 @@ impl Recorder for RerunLog {
                 .with_draw_order(2.0),
         );
         self.keep(r);
+    }
+
+    fn annotations(&mut self, t_s: f64, notes: &Annotations) {
+        self.time(t_s);
+        let cell = |x: i32, y: i32| pt(((x as f64 + 0.5) * CELL_M, (y as f64 + 0.5) * CELL_M));
+        // Rerun draws boxes as outlines: a coloured cell is a thick frame.
+        let half = pt((0.4 * CELL_M, 0.4 * CELL_M));
+        let colors = rerun::Boxes2D::from_centers_and_half_sizes(
+            notes.colors.keys().map(|&(x, y)| cell(x, y)),
+            notes.colors.keys().map(|_| half),
+        )
+        .with_colors(notes.colors.values().map(|&c| {
+            let [r, g, b] = rgb(c);
+            rerun::Color::from_rgb(r, g, b)
+        }))
+        .with_radii([(0.05 * CELL_M) as f32])
+        .with_draw_order(1.5);
+        let texts = rerun::Points2D::new(notes.texts.keys().map(|&(x, y)| cell(x, y)))
+            .with_radii([0.0005])
+            .with_labels(notes.texts.values().cloned())
+            .with_show_labels(true)
+            .with_draw_order(3.5);
+        let walls = rerun::LineStrips2D::new(
+            mouse_wall_segments(notes)
+                .into_iter()
+                .map(|s| s.map(pt).to_vec()),
+        )
+        .with_colors([rerun::Color::from_rgb(140, 40, 170)])
+        .with_radii([(WALL_M / 4.0) as f32])
+        .with_draw_order(2.5);
+        for r in [
+            self.rec.log("maze/mouse_view/colors", &colors),
+            self.rec.log("maze/mouse_view/texts", &texts),
+            self.rec.log("maze/mouse_view/walls", &walls),
+        ] {
+            self.keep(r);
+        }
     }
 
     fn steps(&mut self, t_s: f64, maze: &Maze, map: &StepMap) {
