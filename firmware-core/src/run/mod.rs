@@ -91,20 +91,13 @@ pub struct Firmware<'t> {
     place: Place,
     /// Each receiver's code: its levels read in this period or the last.
     levels: [u8; SENSORS],
-    /// The codes the posture reads: each level detected when its last read
-    /// or the one before (if that was in the two periods before) detected.
-    steady: [u8; SENSORS],
     previous: [u8; SENSORS],
     /// Each receiver's levels as last read, however long ago.
     read: [u8; SENSORS],
-    /// Each receiver's levels as read the time before, when that was in
-    /// the two periods before (else not detected).
-    read_before: [u8; SENSORS],
     /// The settings asked for in the period under way, and (as bits) in
-    /// the one before and the one before that.
+    /// the one before.
     asked: [u8; SENSORS],
     fired_before: [u8; SENSORS],
-    fired_2ago: [u8; SENSORS],
     /// Modulation periods since power-up (the schedule's phase).
     periods: u8,
     /// Per wall sensor (left, front, right), one bit per wall reading
@@ -202,13 +195,10 @@ impl<'t> Firmware<'t> {
             fast_table: false,
             place: Place::Centre,
             levels: [0; SENSORS],
-            steady: [0; SENSORS],
             previous: [0; SENSORS],
             read: [0; SENSORS],
-            read_before: [0; SENSORS],
             asked: [0; SENSORS],
             fired_before: [0; SENSORS],
-            fired_2ago: [0; SENSORS],
             periods: 0,
             seen: [0; 3],
             samples: [0; 3],

@@ -55,27 +55,20 @@ impl Firmware<'_> {
     /// asked for in this period. The codes are the levels read in this
     /// period or the last (an older one is not known: not detected); the
     /// vote takes a wall receiver's reading when its wall level was read.
-    /// The posture reads steadier codes, in which one lost burst (a
-    /// dropout) hides no level. Ends by asking for the next period's
-    /// settings.
+    /// Ends by asking for the next period's settings.
     pub fn on_sensors<B: Board>(&mut self, detected: [bool; SENSORS], hw: &mut B) {
         let mut levels = [0u8; SENSORS];
         let mut fired = [0u8; SENSORS];
         for i in 0..SENSORS {
             let bit = 1u8 << self.asked[i];
             fired[i] = bit;
-            let recent = self.fired_before[i] | self.fired_2ago[i];
-            self.read_before[i] = (self.read_before[i] & !bit) | (self.read[i] & bit & recent);
             if detected[i] {
                 self.read[i] |= bit;
             } else {
                 self.read[i] &= !bit;
             }
-            let valid = bit | self.fired_before[i];
-            levels[i] = self.read[i] & valid;
-            self.steady[i] = (self.read[i] | self.read_before[i]) & valid;
+            levels[i] = self.read[i] & (bit | self.fired_before[i]);
         }
-        self.fired_2ago = self.fired_before;
         self.fired_before = fired;
         self.previous = core::mem::replace(&mut self.levels, levels);
         let voting = self.sees_next_cell();
@@ -152,18 +145,12 @@ impl Firmware<'_> {
     /// Thesis §4.1: with a front wall ahead the diagonals see it and are
     /// ignored; with both side walls the diagonals say which is too close;
     /// with one side wall that side's sensor alone says "too far". One
-    /// motor's timer then skips one step. Up to the search speed the codes
-    /// are the steady ones: a near level lost for one burst would read "too
-    /// far" for two periods, and at 20 % dropouts two such in a row (4 % of
-    /// near reads) would steer the mouse off a straight several times per
-    /// cell. Faster, the raw ones: there the steady codes' two periods of
-    /// delay cost more runs than the dropouts do (docs/faults.md).
+    /// motor's timer then skips one step.
     pub(super) fn correct_posture(&mut self) {
         if !self.both(|s| s.straight && !s.align) {
             return;
         }
-        let fast = self.past_search_speed(0) || self.past_search_speed(1);
-        let [l, dl, f, dr, r] = if fast { self.levels } else { self.steady };
+        let [l, dl, f, dr, r] = self.levels;
         // The diagonals see a front wall only once it is near (at the last
         // part of the cell that it closes).
         let diagonals = f & FRONT_EDGE == 0;
@@ -203,11 +190,6 @@ impl Firmware<'_> {
         self.steer(want);
     }
 
-    /// Whether motor `m` steps faster than the search speed.
-    fn past_search_speed(&self, m: usize) -> bool {
-        self.drives[m].counts_now(self.table()) < self.cfg.timer_hz / self.cfg.search_speed
-    }
-
     /// One posture correction: steers left (`want` < 0) or right by one
     /// step fewer on that side's motor. False if the motor cannot take it
     /// now.
@@ -219,7 +201,9 @@ impl Firmware<'_> {
         // dropped smoothly: eight intervals each 1/8 longer, one step fewer,
         // only while cruising (so that the leg still ends on time and both
         // wheels start their next legs together).
-        let done = if self.past_search_speed(m) {
+        let fast =
+            self.drives[m].counts_now(self.table()) < self.cfg.timer_hz / self.cfg.search_speed;
+        let done = if fast {
             let d = &mut self.drives[m];
             let lagged = d.cruising(8) && d.lag(8);
             if lagged {

@@ -241,22 +241,9 @@ fn drive_first_straight<'t>(
     walls: impl Fn(i64) -> Walls,
     done: impl Fn(&Firmware, &MockBoard, bool) -> bool,
 ) -> (Firmware<'t>, MockBoard) {
-    let sample = |hw: &MockBoard| hw.receivers(walls(hw.steps[0]));
-    drive_first_straight_reading(tables, walls(0), sample, done)
-}
-
-/// [`drive_first_straight`] with the receivers' outputs in each period
-/// from `sample` (the board as it asks for that period), set off in
-/// `start` walls.
-fn drive_first_straight_reading<'t>(
-    tables: &'t Tables,
-    start: Walls,
-    mut sample: impl FnMut(&MockBoard) -> [bool; SENSORS],
-    done: impl Fn(&Firmware, &MockBoard, bool) -> bool,
-) -> (Firmware<'t>, MockBoard) {
     let mut fw = corridor_firmware(tables);
     let mut hw = MockBoard::new(THESIS.timer_hz);
-    press_start(&mut fw, &mut hw, start);
+    press_start(&mut fw, &mut hw, walls(0));
     fw.poll(&mut hw);
     loop {
         let right_fires = matches!(hw.due, [Some(l), Some(r)] if r < l);
@@ -265,7 +252,7 @@ fn drive_first_straight_reading<'t>(
             return (fw, hw);
         }
         for _ in 0..2 {
-            let detected = sample(&hw);
+            let detected = hw.receivers(walls(hw.steps[0]));
             fw.on_sensors(detected, &mut hw);
         }
         fw.poll(&mut hw);
@@ -275,37 +262,9 @@ fn drive_first_straight_reading<'t>(
 /// The wheels' step difference once the mouse is 250 steps out on the
 /// first straight with these walls, taken after a right-motor step.
 fn steered_on_first_straight(walls: impl Fn(i64) -> Walls) -> i64 {
-    steered_reading(|hw| hw.receivers(walls(hw.steps[0])))
-}
-
-/// [`steered_on_first_straight`] in a corridor, with the receivers'
-/// outputs from `sample`.
-fn steered_reading(sample: impl FnMut(&MockBoard) -> [bool; SENSORS]) -> i64 {
     let tables = Tables::new(&THESIS);
-    let done = |_: &Firmware, hw: &MockBoard, right| right && hw.steps[0] >= 250;
-    let (_, hw) = drive_first_straight_reading(&tables, CORRIDOR, sample, done);
+    let (_, hw) = drive_first_straight(&tables, walls, |_, hw, right| right && hw.steps[0] >= 250);
     hw.steps[0] - hw.steps[1]
-}
-
-#[test]
-fn a_near_level_lost_for_two_bursts_in_a_row_does_not_steer_the_mouse() {
-    // Centred in a corridor both side receivers read their near level. At
-    // 20 % dropouts two lost bursts in a row are 4 % of a level's reads;
-    // here the right receiver loses two near bursts in a row of every
-    // eight, about 30 times on the straight. Each would read "too far
-    // from the right wall" for four periods, past the debounce.
-    let mut near_reads = 0;
-    let steered = steered_reading(|hw| {
-        let mut detected = hw.receivers(CORRIDOR);
-        if hw.settings[4] == 1 {
-            near_reads += 1;
-            if near_reads % 8 < 2 {
-                detected[4] = false;
-            }
-        }
-        detected
-    });
-    assert_eq!(steered, 0);
 }
 
 #[test]
