@@ -227,7 +227,7 @@ fn run_writes_mcap_rerun_and_picture_files() {
     assert!(o.status.success(), "{}{}", stdout(&o), stderr(&o));
     let bytes = std::fs::read(&mcap).unwrap();
     let summary = mcap::Summary::read(&bytes).unwrap().expect("a summary");
-    assert_eq!(summary.channels.len(), 12);
+    assert_eq!(summary.channels.len(), 13);
     // An .rrd file starts with Rerun's magic.
     let rrd = std::fs::read(&rrd).unwrap();
     assert_eq!(&rrd[..4], b"RRF2", "{:?}", &rrd[..8]);
@@ -273,7 +273,7 @@ fn ctrl_c_ends_a_logged_run_with_a_finished_mcap_file() {
     assert!(stdout(&o).contains("interrupted"), "{}", stdout(&o));
     let bytes = std::fs::read(&mcap).unwrap();
     let summary = mcap::Summary::read(&bytes).unwrap().expect("a summary");
-    assert_eq!(summary.channels.len(), 12);
+    assert_eq!(summary.channels.len(), 13);
     assert!(mcap::MessageStream::new(&bytes).unwrap().all(|m| m.is_ok()));
 }
 

@@ -248,6 +248,7 @@ impl Recorder for Known {
             self.touches.push(t_s);
         }
     }
+    fn annotations(&mut self, _: f64, _: &mousetwin::mms::annotations::Annotations) {}
     fn finish(&mut self) -> anyhow::Result<()> {
         Ok(())
     }

@@ -12,7 +12,7 @@ use mousetwin::scene;
 use mousetwin::twin::{self, Options};
 use prost::Message;
 
-const CHANNELS: [(&str, &str); 12] = [
+const CHANNELS: [(&str, &str); 13] = [
     ("/maze", "foxglove.SceneUpdate"),
     ("/mouse/pose", "foxglove.PoseInFrame"),
     ("/firmware/pose", "foxglove.PoseInFrame"),
@@ -25,6 +25,7 @@ const CHANNELS: [(&str, &str); 12] = [
     ("/firmware/walls", "foxglove.SceneUpdate"),
     ("/firmware/step_map", "foxglove.Grid"),
     ("/events", "foxglove.Log"),
+    ("/mouse/annotations", "foxglove.SceneUpdate"),
 ];
 
 fn record(loaded: &scene::Loaded, stop: Option<&AtomicBool>) -> (twin::TwinReport, Vec<u8>) {
@@ -105,6 +106,8 @@ fn a_recorded_run_reads_back_with_every_channel_and_the_final_wall_map() {
     assert!(counts["/firmware/step_map"] > 5);
     // Run start and goal for each timed run, and the end.
     assert_eq!(counts["/events"], 2 * report.runs.len() as u64 + 1);
+    // No mms mouse drove this run: it annotated nothing.
+    assert_eq!(counts["/mouse/annotations"], 0);
 
     let mut last_map = None;
     let mut last_time = 0;

@@ -185,6 +185,7 @@ impl mousetwin::log::record::Recorder for TurnEvents {
             self.0 += 1;
         }
     }
+    fn annotations(&mut self, _: f64, _: &mousetwin::mms::annotations::Annotations) {}
     fn finish(&mut self) -> anyhow::Result<()> {
         Ok(())
     }

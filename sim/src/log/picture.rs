@@ -5,6 +5,7 @@
 use std::path::Path;
 
 use anyhow::{Context, anyhow};
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use crate::log::record::known_wall_segments;
@@ -15,8 +16,20 @@ use crate::twin::TwinReport;
 /// Pixels per metre.
 const SCALE: f64 = 250.0;
 
-/// Draws `report`'s run in `file` to the SVG file `path`.
-pub fn draw(path: &Path, file: &MazeFile, report: &TwinReport) -> anyhow::Result<()> {
+/// A chart over the maze, in metres.
+pub type Chart<'a, 'b> =
+    ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// Draws a picture of `file` to the SVG file `path`: `caption` above, and
+/// on the maze what `under` draws, its walls (grey), then what `over`
+/// draws.
+pub fn maze_picture(
+    path: &Path,
+    file: &MazeFile,
+    caption: &str,
+    under: impl FnOnce(&mut Chart) -> anyhow::Result<()>,
+    over: impl FnOnce(&mut Chart) -> anyhow::Result<()>,
+) -> anyhow::Result<()> {
     let (w, h) = (
         file.maze.width() as f64 * CELL_M,
         file.maze.height() as f64 * CELL_M,
@@ -30,6 +43,38 @@ pub fn draw(path: &Path, file: &MazeFile, report: &TwinReport) -> anyhow::Result
     let fail = |e: &dyn std::fmt::Display| anyhow!("{}: drawing: {e}", path.display());
     root.fill(&WHITE).map_err(|e| fail(&e))?;
     let (title, area) = root.split_vertically(30);
+    title
+        .draw_text(
+            caption,
+            &("sans-serif", 15).into_text_style(&title),
+            (10, 6),
+        )
+        .map_err(|e| fail(&e))?;
+    let mut chart = ChartBuilder::on(&area)
+        .build_cartesian_2d(-margin..w + margin, -margin..h + margin)
+        .map_err(|e| fail(&e))?;
+    under(&mut chart)?;
+    chart
+        .draw_series(wall_boxes(file).into_iter().map(|(x, y, hx, hy)| {
+            Rectangle::new(
+                [(x - hx, y + hy), (x + hx, y - hy)],
+                RGBColor(200, 200, 200).filled(),
+            )
+        }))
+        .map_err(|e| fail(&e))?;
+    over(&mut chart)?;
+    root.present()
+        .with_context(|| format!("{}: cannot write", path.display()))?;
+    Ok(())
+}
+
+/// A plotters error as this crate's.
+pub fn drawing_error(e: impl std::fmt::Display) -> anyhow::Error {
+    anyhow!("drawing: {e}")
+}
+
+/// Draws `report`'s run in `file` to the SVG file `path`.
+pub fn draw(path: &Path, file: &MazeFile, report: &TwinReport) -> anyhow::Result<()> {
     let caption = format!(
         "{}: {} (red: walls the firmware knew; blue: search, orange: fast run)",
         report.maze,
@@ -40,41 +85,30 @@ pub fn draw(path: &Path, file: &MazeFile, report: &TwinReport) -> anyhow::Result
             .collect::<Vec<_>>()
             .join(", ")
     );
-    title
-        .draw_text(
-            &caption,
-            &("sans-serif", 18).into_text_style(&title),
-            (10, 6),
-        )
-        .map_err(|e| fail(&e))?;
-    let mut chart = ChartBuilder::on(&area)
-        .build_cartesian_2d(-margin..w + margin, -margin..h + margin)
-        .map_err(|e| fail(&e))?;
-    chart
-        .draw_series(wall_boxes(file).into_iter().map(|(x, y, hx, hy)| {
-            Rectangle::new(
-                [(x - hx, y + hy), (x + hx, y - hy)],
-                RGBColor(200, 200, 200).filled(),
-            )
-        }))
-        .map_err(|e| fail(&e))?;
-    chart
-        .draw_series(
-            known_wall_segments(&report.known_walls, CELL_M)
-                .into_iter()
-                .map(|[a, b]| PathElement::new(vec![a, b], RED.stroke_width(2))),
-        )
-        .map_err(|e| fail(&e))?;
-    chart
-        .draw_series(
-            stretches(report)
-                .into_iter()
-                .map(|(c, points)| PathElement::new(points, c.stroke_width(2))),
-        )
-        .map_err(|e| fail(&e))?;
-    root.present()
-        .with_context(|| format!("{}: cannot write", path.display()))?;
-    Ok(())
+    maze_picture(
+        path,
+        file,
+        &caption,
+        |_| Ok(()),
+        |chart| {
+            chart
+                .draw_series(
+                    known_wall_segments(&report.known_walls, CELL_M)
+                        .into_iter()
+                        .map(|[a, b]| PathElement::new(vec![a, b], RED.stroke_width(2))),
+                )
+                .map_err(drawing_error)?;
+            chart
+                .draw_series(
+                    stretches(report)
+                        .into_iter()
+                        .map(|(c, points)| PathElement::new(points, c.stroke_width(2))),
+                )
+                .map_err(drawing_error)?;
+            Ok(())
+        },
+    )
+    .with_context(|| path.display().to_string())
 }
 
 /// The path driven as stretches of one colour each: blue in the search

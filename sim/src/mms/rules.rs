@@ -70,12 +70,14 @@ impl Pose {
 
     /// Whether the mouse stands at a cell's centre facing along the grid.
     pub fn is_square(self) -> bool {
-        self.x % 2 == 1 && self.y % 2 == 1 && self.eighths % 2 == 0
+        self.x % 2 == 1 && self.y % 2 == 1 && self.eighths.is_multiple_of(2)
     }
 
     /// The heading as a grid direction, when it is one.
     pub fn dir(self) -> Option<Dir> {
-        (self.eighths % 2 == 0).then(|| Dir::from_index(self.eighths / 2))
+        self.eighths
+            .is_multiple_of(2)
+            .then(|| Dir::from_index(self.eighths / 2))
     }
 
     /// One half-step on along `eighths`.
