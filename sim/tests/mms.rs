@@ -656,3 +656,28 @@ fn the_mouse_s_own_view_goes_into_the_logs_and_the_picture() {
     assert!(!o.status.success());
     assert!(stderr(&o).contains("--physics"), "{}", stderr(&o));
 }
+
+#[test]
+fn a_maze_file_that_does_not_read_is_reported_with_its_line_and_fails_the_run() {
+    let dir = temp("bad-maze");
+    let bad = dir.join("bad.txt");
+    std::fs::write(&bad, "o---o\n| x |\n").unwrap();
+    let good = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenes/mazes/twin-2013.txt");
+    // Alone: an error naming the file and the line, and no mouse started.
+    let o = mousetwin(&["mms", bad.to_str().unwrap(), "--", BIN, "mms-mouse"]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("bad.txt:3:1"), "{}", stderr(&o));
+    assert!(stdout(&o).is_empty());
+    // Beside a good maze: that one runs, and the exit status still fails.
+    let o = mousetwin(&[
+        "mms",
+        bad.to_str().unwrap(),
+        good.to_str().unwrap(),
+        "--",
+        BIN,
+        "mms-mouse",
+    ]);
+    assert!(!o.status.success());
+    assert_eq!(lines(&o).len(), 1);
+    assert!(stderr(&o).contains("1 maze file(s) could not be read"));
+}

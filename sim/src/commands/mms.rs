@@ -85,11 +85,14 @@ impl Mms {
             runs: self.runs,
         };
         let base = load_scene(self.scene.as_deref(), None)?;
-        let mazes: Vec<MazeFile> = if self.mazes.is_empty() {
-            vec![base.maze.clone()]
+        let (mazes, unreadable): (Vec<MazeFile>, usize) = if self.mazes.is_empty() {
+            (vec![base.maze.clone()], 0)
         } else {
-            read_mazes(&self.mazes)?.0
+            read_mazes(&self.mazes)?
         };
+        if mazes.is_empty() {
+            bail!("no maze could be read (each error is above)");
+        }
         let single = mazes.len() == 1;
         let logging = self.logs.mcap.is_some()
             || self.logs.rerun.is_some()
@@ -142,7 +145,10 @@ impl Mms {
         let passed = |r: &MmsReport| {
             r.solved && r.physics.as_ref().is_none_or(|p| p.clean) && r.error.is_none()
         };
-        Ok(if reports.iter().all(passed) {
+        if unreadable > 0 {
+            eprintln!("{unreadable} maze file(s) could not be read");
+        }
+        Ok(if unreadable == 0 && reports.iter().all(passed) {
             ExitCode::SUCCESS
         } else {
             ExitCode::FAILURE
