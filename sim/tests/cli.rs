@@ -8,9 +8,7 @@ use std::process::Command;
 use common::{mousetwin, shared, stderr, stdout};
 
 fn temp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("mousetwin-cli-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::temp("cli", name)
 }
 
 #[test]

@@ -25,10 +25,7 @@ fn mouse(name: &str) -> String {
 
 /// A fresh directory for one test's files.
 fn temp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("mousetwin-mms-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    dir
+    common::temp("mms", name)
 }
 
 /// The flood-fill mouse, compiled from C by the system's C compiler.

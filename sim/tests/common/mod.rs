@@ -4,6 +4,14 @@
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
+/// A fresh directory for one test's files, `mousetwin-<test set>-<pid>-<name>`.
+pub fn temp(set: &str, name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("mousetwin-{set}-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("a temporary directory");
+    dir
+}
+
 /// Runs `mousetwin` with `args`.
 pub fn mousetwin(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_mousetwin"))
