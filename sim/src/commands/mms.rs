@@ -7,6 +7,7 @@ use std::time::Duration;
 
 use anyhow::{Result, bail};
 use firmware_core::Strategy;
+use mousetwin::log::record::Recorder;
 use mousetwin::mazefile::MazeFile;
 use mousetwin::mms::session::Limits;
 use mousetwin::mms::{self, MmsReport};
@@ -25,7 +26,7 @@ use super::{LogArgs, Logs, load_scene, parse_strategy, read_mazes, stop_on_ctrl_
 /// or --output), a summary on standard error; the exit status is
 /// non-zero when a maze was not solved (in physics mode: not cleanly).
 ///
-/// Example: mousetwin mms ../shared/mazes/classic/alljapan-045-2024-exp-fin.txt -- python3 mouse.py
+/// Example: mousetwin mms ../shared/mazes/classic/japan2013ef.txt -- python3 mouse.py
 #[derive(clap::Args)]
 pub struct Mms {
     /// Maze files or folders (default: the scene's maze).
@@ -106,40 +107,31 @@ impl Mms {
         }
         let stop = stop_on_ctrl_c()?;
         let out = line_writer(self.output.as_deref())?;
-        let reports: Vec<MmsReport> = if single {
-            let mut logs = Logs::open(&self.logs)?;
-            let file = &mazes[0];
-            let r = if self.physics {
+        // One maze's run, in the mode asked for, recorded to `recorders`.
+        let run_one = |file: &MazeFile, recorders: &mut [&mut dyn Recorder]| {
+            if self.physics {
                 let mut loaded = base.clone();
                 loaded.maze = file.clone();
-                mms::physics::run(
-                    &loaded,
-                    &self.command,
-                    limits,
-                    Some(stop),
-                    &mut logs.recorders(),
-                )
+                mms::physics::run(&loaded, &self.command, limits, Some(stop), recorders)
             } else {
                 mms::grid::run(file, &self.command, limits, Some(stop))
-            };
+            }
+        };
+        let reports: Vec<MmsReport> = if single {
+            let mut logs = Logs::open(&self.logs)?;
+            let r = run_one(&mazes[0], &mut logs.recorders());
             logs.finish()?;
             super::parallel::write_line(&out, &r);
             if let Some(p) = &self.picture {
-                mms::picture::draw(p, file, &r)?;
+                mms::picture::draw(p, &mazes[0], &r)?;
             }
             vec![r]
         } else {
             let pool = pool(self.jobs)?;
-            let done = run_all(&pool, &mazes, &out, stop, |file| {
-                Some(if self.physics {
-                    let mut loaded = base.clone();
-                    loaded.maze = file.clone();
-                    mms::physics::run(&loaded, &self.command, limits, Some(stop), &mut [])
-                } else {
-                    mms::grid::run(file, &self.command, limits, Some(stop))
-                })
-            });
-            done.lines
+            run_all(&pool, &mazes, &out, stop, |file| {
+                Some(run_one(file, &mut []))
+            })
+            .lines
         };
         summarise(&reports);
         let passed = |r: &MmsReport| {

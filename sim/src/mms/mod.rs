@@ -65,7 +65,7 @@ pub struct MmsReport {
     pub stats: BTreeMap<&'static str, f64>,
     /// Start-to-goal runs finished.
     pub runs_finished: u32,
-    /// Cells driven (half-steps / 2) and turns made.
+    /// Cells driven (half-steps / 2).
     pub cells: f64,
     /// Turns made (45° and 90° alike).
     pub turns: u32,

@@ -152,30 +152,23 @@ pub fn run(
         .ending
         .clone()
         .unwrap_or_else(|| Ending::Physics(r.failure.clone().unwrap_or("the run ended".into())));
-    let clean = r.contacts == 0 && r.lost_steps == 0 && r.touches == 0 && r.failure.is_none();
-    let part = PhysicsPart {
+    let clean = r.clean();
+    let mut out = MmsReport::of(name, "physics", nav.session, &nav.rules, &ending);
+    out.ok &= clean;
+    out.trail = r.trajectory.iter().map(|p| (p.x, p.y)).collect();
+    out.known_walls = Some(r.known_walls);
+    out.physics = Some(PhysicsPart {
         clean,
-        failure: r.failure.clone(),
+        failure: r.failure,
         contacts: r.contacts,
         lost_steps: r.lost_steps,
         touches: r.touches,
-        runs: r.runs.clone(),
+        runs: r.runs,
         best_score_s: r.best_score_s,
         maze_time_s: r.maze_time_s,
         walls: nav.walls,
-    };
-    let mut out = MmsReport::of(name, "physics", nav.session, &nav.rules, &ending);
-    out.ok &= clean;
-    out.physics = Some(part);
-    out.trail = r.trajectory.iter().map(|p| (p.x, p.y)).collect();
-    out.known_walls = Some(r.known_walls.clone());
+    });
     out
-}
-
-/// A `moveForward` the robot is driving.
-struct Moving {
-    /// Cells still to enter.
-    cells_left: i32,
 }
 
 /// The mouse program as the firmware's navigator.
@@ -189,7 +182,8 @@ struct MouseNavigator<'s, 'm> {
     size: (i32, i32),
     /// Why the mouse's run ended, once it has.
     ending: Option<Ending>,
-    moving: Option<Moving>,
+    /// The cells still to enter of the `moveForward` the robot is driving.
+    moving: Option<i32>,
     /// The cell the robot should be entering at the next decision.
     expected: Option<Cell>,
     /// The handler has touched the mouse and it has not acknowledged it.
@@ -203,7 +197,7 @@ impl Navigator for MouseNavigator<'_, '_> {
             return None;
         }
         let next = self.next(brain);
-        if std::mem::take(&mut self.session.annotated) {
+        if self.shared.borrow().version != self.session.annotations.version {
             *self.shared.borrow_mut() = self.session.annotations.clone();
         }
         match next {
@@ -229,15 +223,15 @@ impl MouseNavigator<'_, '_> {
             }
         }
         self.expected = None;
-        if let Some(m) = &mut self.moving {
+        if let Some(cells_left) = &mut self.moving {
             self.rules.half_step();
             self.rules.half_step();
-            m.cells_left -= 1;
+            *cells_left -= 1;
             let ahead = brain.maze().side(here, brain.heading()) == Side::Wall;
-            if m.cells_left > 0 && !ahead {
+            if *cells_left > 0 && !ahead {
                 return Ok(self.drive(brain, Rel::Front));
             }
-            let short = m.cells_left > 0;
+            let short = *cells_left > 0;
             self.moving = None;
             self.rules.move_ends(self.size, short);
             self.session.reply(if short { "crash" } else { "ack" })?;
@@ -328,9 +322,7 @@ impl MouseNavigator<'_, '_> {
             return None;
         }
         self.rules.move_begins(half_steps);
-        self.moving = Some(Moving {
-            cells_left: half_steps / 2,
-        });
+        self.moving = Some(half_steps / 2);
         Some(brain.heading().rel_to(dir))
     }
 

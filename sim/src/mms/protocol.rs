@@ -218,22 +218,6 @@ pub enum Command {
     GetStat(Stat),
 }
 
-impl Command {
-    /// Whether mms answers it (the cell annotations get no reply).
-    pub fn has_reply(&self) -> bool {
-        !matches!(
-            self,
-            Command::MarkWall { .. }
-                | Command::SetColor { .. }
-                | Command::ClearColor { .. }
-                | Command::ClearAllColor
-                | Command::SetText { .. }
-                | Command::ClearText { .. }
-                | Command::ClearAllText
-        )
-    }
-}
-
 /// What a line parses to.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Parsed {
@@ -468,8 +452,10 @@ mod tests {
         );
         assert_eq!(cmd("getStat score"), Command::GetStat(Stat::Score));
         assert_eq!(cmd("ackReset"), Command::AckReset);
-        assert!(!cmd("clearAllText").has_reply());
-        assert!(cmd("wasReset").has_reply());
+        // The cell annotations get no reply: they are applied, not answered.
+        let mut a = crate::mms::annotations::Annotations::default();
+        assert!(a.apply(&cmd("clearAllText"), (4, 4)));
+        assert!(!a.apply(&cmd("wasReset"), (4, 4)));
     }
 
     #[test]

@@ -81,8 +81,8 @@ pub struct BadLine {
     pub why: String,
 }
 
-/// Bad lines kept for the report (all are counted).
-const BAD_LINES_KEPT: usize = 10;
+/// Bad lines and notes kept for the report (all bad lines are counted).
+const KEPT: usize = 10;
 
 /// A mouse program's run.
 pub struct Session<'s> {
@@ -93,8 +93,6 @@ pub struct Session<'s> {
     size: (i32, i32),
     /// The cells as the mouse annotated them.
     pub annotations: Annotations,
-    /// Whether the annotations changed since this was last cleared.
-    pub annotated: bool,
     /// Lines the mouse sent.
     pub lines: u64,
     /// Moves and turns it asked for.
@@ -120,7 +118,6 @@ impl<'s> Session<'s> {
             stop,
             size,
             annotations: Annotations::default(),
-            annotated: false,
             lines: 0,
             moves: 0,
             since_move: 0,
@@ -169,7 +166,6 @@ impl<'s> Session<'s> {
                 }
             };
             if self.annotations.apply(&cmd, self.size) {
-                self.annotated = true;
                 continue;
             }
             return Ok(cmd);
@@ -193,14 +189,14 @@ impl<'s> Session<'s> {
 
     /// A note about the mouse's commands, for its log in the report.
     pub fn note(&mut self, text: String) {
-        if self.notes.len() < BAD_LINES_KEPT {
+        if self.notes.len() < KEPT {
             self.notes.push(text);
         }
     }
 
     fn bad_line(&mut self, line: &str, why: String) {
         self.bad.0 += 1;
-        if self.bad.1.len() < BAD_LINES_KEPT {
+        if self.bad.1.len() < KEPT {
             self.bad.1.push(BadLine {
                 line: self.lines,
                 text: line.chars().take(200).collect(),

@@ -1,5 +1,6 @@
-//! mms's scorekeeping, as its source keeps it (`src/Stats.cpp` and the
-//! calls in `src/Window.cpp` of mackorone/mms, commit 9ec759a).
+//! mms's scorekeeping, as its source keeps it (`src/Stats.cpp` of
+//! mackorone/mms at commit 64b42d6, and the calls in `src/Window.cpp` at
+//! commit 9ec759a).
 //!
 //! The values are `float`s and `getStat` answers with the text the Stats
 //! tab shows (Qt's `QString::number`, six significant digits), so the
@@ -66,16 +67,6 @@ impl Stats {
             Some(text.clone()).filter(|t| !t.is_empty())
         };
         shown.unwrap_or_else(|| "-1".into())
-    }
-
-    /// The value of a statistic as mms holds it (the score as shown).
-    pub fn value(&self, stat: Stat) -> f64 {
-        match stat {
-            Stat::Score => self.texts[Stat::Score as usize]
-                .parse()
-                .unwrap_or(UNSOLVED_SCORE),
-            _ => self.values[stat as usize] as f64,
-        }
     }
 
     /// Whether a start-to-goal run was finished.

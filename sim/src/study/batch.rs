@@ -199,7 +199,7 @@ pub fn run_loaded(
     match twin::run_with(loaded, options) {
         Ok(_) if stop.is_some_and(|s| s.load(Ordering::Relaxed)) => return None,
         Ok(r) => {
-            line.clean = r.ok() && r.contacts == 0 && r.lost_steps == 0 && r.touches == 0;
+            line.clean = r.clean();
             line.failure = match (&r.failure, r.contacts, r.lost_steps, r.touches) {
                 (Some(f), ..) => Some(f.clone()),
                 (None, 0, 0, 0) => None,

@@ -109,6 +109,11 @@ impl TwinReport {
     pub fn ok(&self) -> bool {
         self.failure.is_none()
     }
+
+    /// [`TwinReport::ok`], and no wall contact, no lost step, no touch.
+    pub fn clean(&self) -> bool {
+        self.ok() && self.contacts == 0 && self.lost_steps == 0 && self.touches == 0
+    }
 }
 
 impl TwinReport {
