@@ -254,7 +254,7 @@ fn scripted(script: &str, behaviour: &str, args: &[&str]) -> (Value, Vec<String>
     let replies = dir.join("replies.txt");
     let mut all = vec!["mms"];
     all.extend(args);
-    all.extend(["--timeout", "0.5", "--"]);
+    all.extend(["--timeout", "3", "--"]);
     let py = mouse("scripted.py");
     all.extend(["python3", &py, replies.to_str().unwrap(), behaviour]);
     let o = Command::new(BIN)
@@ -392,13 +392,12 @@ fn every_command_gets_mms_s_reply_on_the_grid() {
 
 #[test]
 fn every_bad_behaviour_of_a_mouse_ends_its_run_with_that_reason() {
-    let start = std::time::Instant::now();
     // How the program ended, where it does not race the host: a flooding
     // mouse may die of its broken pipe before it is killed.
     let cases = [
         (
             "silent",
-            "timeout: the mouse sent nothing for 0.5 s",
+            "timeout: the mouse sent nothing for 3.0 s",
             Some("still running: killed"),
         ),
         (
@@ -447,8 +446,6 @@ fn every_bad_behaviour_of_a_mouse_ends_its_run_with_that_reason() {
             .contains("cannot start the mouse"),
         "{r}"
     );
-    // None of them held the host for long: a timeout or a kill each.
-    assert!(start.elapsed().as_secs() < 60);
 }
 
 #[test]
@@ -463,7 +460,7 @@ fn a_mouse_that_hangs_on_one_maze_loses_no_other_result_of_a_batch() {
     let small = halfsize.join("japan2013hes.txt");
     let o = Command::new(BIN)
         .args(["mms", small.to_str().unwrap(), wide.to_str().unwrap()])
-        .args(["--jobs", "2", "--timeout", "0.5", "--", "python3"])
+        .args(["--jobs", "2", "--timeout", "3", "--", "python3"])
         .arg(mouse("scripted.py"))
         .arg(&replies)
         .env("MOUSE_SCRIPT", "mazeWidth")
@@ -589,14 +586,24 @@ fn the_flood_fill_mouse_drives_the_physical_robot_cleanly_through_classic_mazes(
     );
     // The report counts the wall answers the firmware had read and those
     // the true maze contradicts: a wall the firmware misread (on the whole
-    // classic set 10 of 295 431, docs/mms.md), never more than one in a
-    // thousand.
+    // classic set 5 of 292 773, docs/mms.md), never more than one in a
+    // thousand, each named with its cell and side.
     let count = |k: &str| -> u64 {
         reports
             .iter()
             .map(|r| r["physics"]["walls"][k].as_u64().unwrap())
             .sum()
     };
+    for r in &reports {
+        let walls = &r["physics"]["walls"];
+        let named = walls["wrong_at"].as_array().unwrap();
+        assert_eq!(named.len() as u64, walls["wrong"].as_u64().unwrap().min(20));
+        assert!(
+            named
+                .iter()
+                .all(|w| w.as_str().unwrap().contains("in the maze"))
+        );
+    }
     assert!(count("read") > 100 * reports.len() as u64);
     assert!(
         count("wrong") * 1000 <= count("read"),

@@ -63,6 +63,10 @@ pub struct Mms {
     /// physics mode) the path driven to this SVG file (one maze only).
     #[arg(long, value_name = "FILE.svg")]
     picture: Option<PathBuf>,
+    /// Physics mode, one maze: at each decision, print where the robot is
+    /// against where the firmware believes it is (standard error).
+    #[arg(long)]
+    trace: bool,
     /// Physics mode's logs (one maze only).
     #[command(flatten)]
     logs: LogArgs,
@@ -99,11 +103,11 @@ impl Mms {
             || self.logs.rerun.is_some()
             || self.logs.spawn
             || self.logs.connect.is_some();
-        if !single && (logging || self.picture.is_some()) {
-            bail!("--picture and the logs take one maze");
+        if !single && (logging || self.trace || self.picture.is_some()) {
+            bail!("--picture, --trace and the logs take one maze");
         }
-        if logging && !self.physics {
-            bail!("the logs record the physics mode (--physics)");
+        if (logging || self.trace) && !self.physics {
+            bail!("the logs and --trace are of the physics mode (--physics)");
         }
         let stop = stop_on_ctrl_c()?;
         let out = line_writer(self.output.as_deref())?;
@@ -112,7 +116,14 @@ impl Mms {
             if self.physics {
                 let mut loaded = base.clone();
                 loaded.maze = file.clone();
-                mms::physics::run(&loaded, &self.command, limits, Some(stop), recorders)
+                mms::physics::run(
+                    &loaded,
+                    &self.command,
+                    limits,
+                    Some(stop),
+                    recorders,
+                    self.trace,
+                )
             } else {
                 mms::grid::run(file, &self.command, limits, Some(stop))
             }

@@ -80,26 +80,32 @@ impl PhysicsPart {
 }
 
 /// The wall queries a mouse made in physics mode, against the true maze.
-#[derive(Clone, Copy, Debug, Default, serde::Serialize)]
+#[derive(Clone, Debug, Default, serde::Serialize)]
 pub struct WallAnswers {
     /// Queries about one side of the cell the mouse stands in that the
     /// firmware had read.
     pub read: u32,
     /// Of those, answers the true maze contradicts.
     pub wrong: u32,
+    /// Where each wrong answer was, as `"(x, y) side: answered wall,
+    /// open in the maze"` (the first 20).
+    pub wrong_at: Vec<String>,
     /// Queries about a side the firmware had not read (answered open).
     pub unread: u32,
     /// Other queries (distances, diagonals), not checked.
     pub other: u32,
 }
 
-/// Runs the mouse program `command` on the robot and maze of `loaded`.
+/// Runs the mouse program `command` on the robot and maze of `loaded`;
+/// `trace` prints each decision's position against the firmware's belief
+/// (as `mousetwin run --trace`).
 pub fn run(
     loaded: &Loaded,
     command: &[String],
     limits: Limits,
     stop: Option<&AtomicBool>,
     recorders: &mut [&mut dyn Recorder],
+    trace: bool,
 ) -> MmsReport {
     let file = &loaded.maze;
     let name = file.name.clone();
@@ -138,6 +144,7 @@ pub fn run(
             stop,
             navigator: Some(&mut nav),
             annotations: Some(&shared),
+            trace,
             ..Default::default()
         },
     );
@@ -344,6 +351,15 @@ impl MouseNavigator<'_, '_> {
         self.walls.read += 1;
         if TrueWalls(self.truth).wall(x, y, dir) != answer {
             self.walls.wrong += 1;
+            if self.walls.wrong_at.len() < 20 {
+                let said = |wall: bool| if wall { "wall" } else { "open" };
+                self.walls.wrong_at.push(format!(
+                    "({x}, {y}) {}: answered {}, {} in the maze",
+                    format!("{dir:?}").to_lowercase(),
+                    said(answer),
+                    said(!answer)
+                ));
+            }
         }
     }
 }
