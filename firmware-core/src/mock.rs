@@ -82,8 +82,13 @@ impl MockBoard {
     /// What the receivers detect at the settings asked for, with `walls`
     /// seen as [`codes`] gives them.
     pub fn receivers(&self, walls: Walls) -> [bool; SENSORS] {
-        let c = codes(walls);
-        core::array::from_fn(|i| c[i] >> self.settings[i] & 1 != 0)
+        self.detect(codes(walls))
+    }
+
+    /// What the receivers detect at the settings asked for, when each
+    /// would report the levels of its code in `codes`.
+    pub fn detect(&self, codes: [u8; SENSORS]) -> [bool; SENSORS] {
+        core::array::from_fn(|i| codes[i] >> self.settings[i] & 1 != 0)
     }
 
     /// Ticks since power-up.

@@ -19,6 +19,13 @@ pub(crate) struct Segment {
     pub legs: [Leg; 2],
     /// Read the walls and decide near its end.
     pub decide: bool,
+    /// A move's straight that ends at a cell edge: the front wall's edge
+    /// level fixes where (before the decision and after it).
+    pub to_edge: bool,
+    /// A turn's lead-in straight toward a front wall the decision read: a
+    /// mouse late to the edge sees the wall's edge level on it, which then
+    /// fixes where the arc begins.
+    pub lead_in: bool,
     /// Straight, both wheels forward: posture correction applies.
     pub straight: bool,
     /// Stop on the front wall.

@@ -115,11 +115,17 @@ pub struct Firmware<'t> {
     odometer: u32,
     /// The front wall's edge distance was seen on this straight.
     front_fixed: bool,
+    /// Periods the front's edge level was seen on the last 21 mm of the
+    /// straight to the cell edge (kept through the lead-in after it).
+    edge_seen: u8,
     /// A post's face or the front wall's distance seen, not yet confirmed.
     pending: Option<Pending>,
     /// Samples the alignment state of the left, front and right sensors
     /// has held.
     held: [u8; 3],
+    /// Per side sensor (left, right): its last change was a wall that
+    /// ended after it had held, and the wall readings since that change.
+    wall_end: [(bool, u8); 2],
     /// The last post face each side sensor (U1, U5) passed on this
     /// straight: what it sees since, and the odometer then.
     faces: [Option<(bool, u32)>; 2],
@@ -206,8 +212,10 @@ impl<'t> Firmware<'t> {
             starting: false,
             odometer: 0,
             front_fixed: false,
+            edge_seen: 0,
             pending: None,
             held: [0; 3],
+            wall_end: [(false, 0); 2],
             faces: [None; 2],
             heading_owed: 0,
             decide_now: false,

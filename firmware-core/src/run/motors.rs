@@ -95,6 +95,9 @@ impl<'t> Firmware<'t> {
                 if seg.align {
                     self.aligned = false;
                 }
+                if !seg.lead_in {
+                    self.edge_seen = 0;
+                }
                 self.current[m] = Some(seg);
                 if !seg.straight {
                     // A posture correction belongs to the straight it was for.

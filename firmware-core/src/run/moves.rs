@@ -29,6 +29,19 @@ pub(super) enum Place {
     Centre,
 }
 
+/// What a straight is for, which says what may fix its length.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub(super) enum Straight {
+    /// A move's straight to a cell edge, with the decision near its end.
+    ToEdge,
+    /// A turn's lead-in toward a front wall the decision read.
+    LeadIn,
+    /// Any other straight at speed: a lead-in with no front wall, a brake.
+    Plain,
+    /// To rest, aligned on the front wall.
+    Stop,
+}
+
 /// A quarter of the circumference of radius `r_um`, µm (π ≈ 355/113).
 fn quarter_circle(r_um: u64) -> u64 {
     355 * r_um / 226
@@ -90,7 +103,12 @@ impl Firmware<'_> {
                 let (_, speed) = self.cruise();
                 let lead = self.cfg.turn_straight_um as u64;
                 if lead > 0 {
-                    self.queue_straight(lead, speed, speed, false, false);
+                    let kind = if self.read_walls().front {
+                        Straight::LeadIn
+                    } else {
+                        Straight::Plain
+                    };
+                    self.queue_straight(lead, speed, speed, kind);
                 }
                 self.queue_arc(mv.turn);
                 // The arc is drawn in by the inset; the straight after it
@@ -122,7 +140,12 @@ impl Firmware<'_> {
                 End::Turn => turn,
                 End::Stop => 0,
             };
-            self.queue_straight(straight_um, top, last, end != End::Stop, end == End::Stop);
+            let kind = if end == End::Stop {
+                Straight::Stop
+            } else {
+                Straight::ToEdge
+            };
+            self.queue_straight(straight_um, top, last, kind);
         }
         self.place = if end == End::Stop {
             Place::Centre
@@ -131,14 +154,7 @@ impl Firmware<'_> {
         };
     }
 
-    pub(super) fn queue_straight(
-        &mut self,
-        um: u64,
-        top: u16,
-        end: u16,
-        decide: bool,
-        align: bool,
-    ) {
+    pub(super) fn queue_straight(&mut self, um: u64, top: u16, end: u16, kind: Straight) {
         let leg = Leg {
             steps: self.straight_steps(um),
             forward: true,
@@ -146,16 +162,18 @@ impl Firmware<'_> {
         };
         self.push(Segment {
             legs: [leg, leg],
-            decide,
+            decide: kind == Straight::ToEdge,
+            to_edge: kind == Straight::ToEdge,
+            lead_in: kind == Straight::LeadIn,
             straight: true,
-            align,
+            align: kind == Straight::Stop,
         });
     }
 
     /// Half a cell on to the centre, to rest, aligned on a front wall.
     pub(super) fn queue_stop(&mut self) {
         let (top, _) = self.cruise();
-        self.queue_straight(self.cfg.cell_mm as u64 * 500, top, 0, false, true);
+        self.queue_straight(self.cfg.cell_mm as u64 * 500, top, 0, Straight::Stop);
         self.place = Place::Centre;
     }
 
@@ -164,7 +182,12 @@ impl Firmware<'_> {
         let (top, _) = self.cruise();
         let v = self.cfg.search_speed as u64;
         let steps = v * v / (2 * self.cfg.search_accel.max(1) as u64) + 1;
-        self.queue_straight(steps * self.cfg.step_nm as u64 / 1000, top, 0, false, false);
+        self.queue_straight(
+            steps * self.cfg.step_nm as u64 / 1000,
+            top,
+            0,
+            Straight::Plain,
+        );
         self.place = Place::Centre;
     }
 
@@ -209,6 +232,8 @@ impl Firmware<'_> {
         self.push(Segment {
             legs,
             decide: false,
+            to_edge: false,
+            lead_in: false,
             straight: false,
             align: false,
         });
@@ -234,6 +259,8 @@ impl Firmware<'_> {
         self.push(Segment {
             legs: [leg(!left_back), leg(left_back)],
             decide: false,
+            to_edge: false,
+            lead_in: false,
             straight: false,
             align: false,
         });

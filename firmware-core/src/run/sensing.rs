@@ -85,6 +85,7 @@ impl Firmware<'_> {
         }
         self.align_on_front_wall();
         self.align_on_wall_edges();
+        self.restart_on_wall_end(fired);
         self.confirm_pending();
         self.correct_posture();
         self.periods = self.periods.wrapping_add(1);
@@ -139,6 +140,23 @@ impl Firmware<'_> {
             left: wall(0),
             front: wall(1),
             right: wall(2),
+        }
+    }
+
+    /// A side wall that ends while the vote runs, and stays ended as long
+    /// as a post's face must, is the post into the cell about to be
+    /// entered, passed later than the mouse believed: the readings before
+    /// it were of the cell it is leaving, so that side's vote starts again
+    /// at the post.
+    fn restart_on_wall_end(&mut self, fired: [u8; SENSORS]) {
+        for (s, k, i) in [(0, 0, 0), (1, 2, 4)] {
+            let (ended, since) = &mut self.wall_end[s];
+            if fired[i] & 1 != 0 {
+                *since = since.saturating_add(1);
+            }
+            if self.voting && *ended && self.held[k] == hold(i) {
+                self.samples[k] = self.samples[k].min(*since);
+            }
         }
     }
 
@@ -241,6 +259,9 @@ impl Firmware<'_> {
             // Only a change from a state that had held counts: a sensor
             // coming back from a dropout is not at a post.
             changed[k] = change && self.held[k] >= hold(i);
+            if change && k != 1 {
+                self.wall_end[k / 2] = (changed[k] && !self.state_of(&self.levels, i), 0);
+            }
             self.held[k] = if change {
                 1
             } else {
@@ -262,15 +283,24 @@ impl Firmware<'_> {
             }
         }
         // The front sensor's report of the edge distance fixes that edge
-        // once, before the decision at it: a later report (the level hidden
-        // by a dropout and seen again, the wall still ahead in the next
-        // cell) is not at that distance.
-        if changed[1]
-            && self.state_of(&self.levels, 2)
-            && self.both(|s| s.decide)
-            && !self.front_fixed
-        {
+        // once, on the straight to it (before the decision or after, for
+        // a mouse late to it), or on the lead-in of a turn after it when a
+        // mouse later still first sees it there. Once seen on the
+        // straight, a later report (the level hidden by a dropout and
+        // seen again) is not at that distance.
+        let front = self.state_of(&self.levels, 2);
+        let seen = self.edge_seen >= 2 * DEBOUNCE;
+        let fixes = self.both(|s| s.to_edge) || self.both(|s| s.lead_in) && !seen;
+        if changed[1] && front && fixes && !self.front_fixed {
             self.watch(2, self.cfg.edge_at_front_um, false);
+        }
+        // Seen where it would be for a mouse on time, and for more than a
+        // flicker (whether it held or not, as dropouts break it), the
+        // level seen again on the lead-in is not at its distance.
+        let near_nm = (self.cfg.edge_at_front_um as u64 + 5_000) * 1000;
+        let near = self.drives[0].remaining() as u64 * self.cfg.step_nm as u64 <= near_nm;
+        if front && near && self.both(|s| s.to_edge) {
+            self.edge_seen = self.edge_seen.saturating_add(1);
         }
     }
 
@@ -378,12 +408,22 @@ impl Firmware<'_> {
         }
         let cell_nm = self.cfg.cell_mm as i64 * 1_000_000;
         let left_nm = self.drives[0].remaining() as i64 * step;
-        let to_edge = match left_nm % cell_nm {
-            0 => cell_nm,
-            r => r,
+        let lead_in = self.current[0]
+            .filter(|s| s.lead_in && p.sensor == 2)
+            .map(|s| s.legs[0].steps);
+        let (to_edge, most) = match (lead_in, left_nm % cell_nm) {
+            // On a lead-in the edge is behind: the mouse is late by what
+            // it has driven of it and the level's distance, up to the
+            // whole lead-in and a little more.
+            (Some(steps), _) => (
+                left_nm - steps as i64 * step,
+                (steps as i64 * step) + p.distance_um as i64 * 1000 + 5_000_000,
+            ),
+            (None, 0) => (cell_nm, 15_000_000),
+            (None, r) => (r, 15_000_000),
         };
         let error = left_now - to_edge;
-        if left_now <= 0 || error.abs() > 15_000_000 || left_nm + error < 0 {
+        if left_now <= 0 || error.abs() > most || left_nm + error < 0 {
             return;
         }
         let shift = (error + error.signum() * step / 2) / step;

@@ -2,6 +2,7 @@
 
 extern crate std;
 use super::*;
+use crate::board::SENSORS;
 use crate::brain::{Move, Strategy, Walls};
 use crate::maze::{Cell, CellSet, Dir, Side};
 use crate::mock::{MockBoard, THESIS, codes};
@@ -241,9 +242,24 @@ fn drive_first_straight<'t>(
     walls: impl Fn(i64) -> Walls,
     done: impl Fn(&Firmware, &MockBoard, bool) -> bool,
 ) -> (Firmware<'t>, MockBoard) {
+    drive_seeing(tables, |step| codes(walls(step)), done)
+}
+
+/// [`drive_first_straight`] with the receivers' codes at each left-motor
+/// step.
+fn drive_seeing<'t>(
+    tables: &'t Tables,
+    seen: impl Fn(i64) -> [u8; SENSORS],
+    done: impl Fn(&Firmware, &MockBoard, bool) -> bool,
+) -> (Firmware<'t>, MockBoard) {
     let mut fw = corridor_firmware(tables);
     let mut hw = MockBoard::new(THESIS.timer_hz);
-    press_start(&mut fw, &mut hw, walls(0));
+    fw.start(&mut hw);
+    for _ in 0..64 {
+        let detected = hw.detect(seen(0));
+        fw.on_sensors(detected, &mut hw);
+    }
+    fw.poll(&mut hw);
     fw.poll(&mut hw);
     loop {
         let right_fires = matches!(hw.due, [Some(l), Some(r)] if r < l);
@@ -252,7 +268,7 @@ fn drive_first_straight<'t>(
             return (fw, hw);
         }
         for _ in 0..2 {
-            let detected = hw.receivers(walls(hw.steps[0]));
+            let detected = hw.detect(seen(hw.steps[0]));
             fw.on_sensors(detected, &mut hw);
         }
         fw.poll(&mut hw);
@@ -334,4 +350,87 @@ fn the_start_key_forgets_a_heading_still_owed() {
     // The handler picks the mouse up and sets it down at the start.
     fw.start(&mut hw);
     assert_eq!(fw.heading_owed, 0);
+}
+
+#[test]
+fn a_side_wall_that_ends_while_the_vote_runs_is_the_post_of_a_late_mouse() {
+    let tables = Tables::new(&THESIS);
+    // The right wall of the cell being entered, as the first decision
+    // reads it, when the right wall ends at `end` (steps from the start).
+    // On time it ends at the post, 50 steps (39 mm) before the decision's
+    // cell edge at step 115, as the vote begins; the decision is at 107.
+    let right_side = |walls: &dyn Fn(i64) -> Walls| {
+        let (fw, _) = drive_first_straight(&tables, walls, |fw, hw, _| {
+            fw.brain().maze().side(Cell::new(0, 1), Dir::East) != Side::Unknown || hw.steps[0] > 200
+        });
+        fw.brain().maze().side(Cell::new(0, 1), Dir::East)
+    };
+    let ends_at = |end: i64| {
+        right_side(&|step| Walls {
+            left: true,
+            front: false,
+            right: step < end,
+        })
+    };
+    assert_eq!(ends_at(65), Side::Open);
+    // 35 steps (27 mm) late, most of the vote (the last 32 readings, 16
+    // steps at this speed) is of the wall beside the start cell: the
+    // readings since the post say the side is open.
+    assert_eq!(ends_at(100), Side::Open);
+    // A wall missing for one step (four periods) near the decision is no
+    // post: the side stays a wall.
+    assert_eq!(
+        right_side(&|step| Walls {
+            left: true,
+            front: false,
+            right: step != 103,
+        }),
+        Side::Wall
+    );
+}
+
+#[test]
+fn a_late_mouse_is_put_back_on_its_line_by_the_front_wall_after_the_decision_and_on_the_lead_in() {
+    let tables = Tables::new(&THESIS);
+    // The first decision, entering (0, 1), reads a front wall and an open
+    // right side: a continuous right turn. The front receiver's edge
+    // level, 16 mm (20 steps) before the cell edge at step 115 when on
+    // time, comes at the steps `edge` gives; the left wheel's steps when
+    // the arc begins are returned.
+    let arc_start = |edge: &dyn Fn(i64) -> bool| {
+        let seen = |step: i64| {
+            let walls = Walls {
+                left: true,
+                front: step >= 40,
+                right: step < 65,
+            };
+            let mut c = codes(walls);
+            if edge(step) {
+                c[2] |= crate::board::FRONT_EDGE;
+            }
+            c
+        };
+        let (fw, hw) = drive_seeing(&tables, seen, |fw, hw, _| {
+            fw.current[0].is_some_and(|s| !s.straight) || hw.steps[0] > 400
+        });
+        assert!(fw.current[0].is_some_and(|s| !s.straight), "no arc");
+        hw.steps[0]
+    };
+    let on_time = arc_start(&|step| step >= 95);
+    // The lead-in is 25 mm, 32 steps, after the edge.
+    assert!((145..=149).contains(&on_time), "{on_time}");
+    // 12 steps late: the level comes after the decision (LOOKAHEAD steps
+    // before the edge), on the straight still.
+    let late = arc_start(&|step| step >= 107) - on_time;
+    assert!((11..=13).contains(&late), "{late}");
+    // 30 steps late: it comes on the lead-in, which it lengthens.
+    let later = arc_start(&|step| step >= 125) - on_time;
+    assert!((29..=31).contains(&later), "{later}");
+    // A flicker of it on the straight (one step) does not stop that.
+    let flicker = arc_start(&|step| step == 100 || step >= 125) - on_time;
+    assert_eq!(flicker, later);
+    // Seen on time and lost a while to dropouts, the level seen again on
+    // the lead-in is no fix.
+    let again = arc_start(&|step| step >= 95 && !(100..124).contains(&step)) - on_time;
+    assert_eq!(again, 0);
 }
