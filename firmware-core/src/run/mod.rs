@@ -132,6 +132,9 @@ pub struct Firmware<'t> {
     /// Posture corrections owed to the heading the side sensors measured
     /// at a post line (+ to the right).
     heading_owed: i8,
+    /// Posture corrections the receivers asked for on this straight, net
+    /// (+ to the right): the heading they have turned the mouse by.
+    steered: i8,
     decide_now: bool,
     next_move: Option<Move>,
     since_skip: u16,
@@ -223,6 +226,7 @@ impl<'t> Firmware<'t> {
             since_skip: u16::MAX,
             half_steps_owed: 0,
             request: (0, 0),
+            steered: 0,
             aligned: false,
             residual_nm: 0,
             facing_out: false,

@@ -98,6 +98,7 @@ impl<'t> Firmware<'t> {
                 if !seg.lead_in {
                     self.edge_seen = 0;
                 }
+                self.steered = 0;
                 self.current[m] = Some(seg);
                 if !seg.straight {
                     // A posture correction belongs to the straight it was for.

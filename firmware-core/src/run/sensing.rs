@@ -23,6 +23,14 @@ fn hold(sensor: usize) -> u8 {
     if sensor == 2 { DEBOUNCE } else { 2 * DEBOUNCE }
 }
 
+/// Net posture corrections the receivers may ask for on one straight of a
+/// fast run: 8 steps of difference between the wheels turn the mouse by
+/// 5°. At the fast run's speeds the mouse crosses its line before the
+/// receivers say so, and past that angle it came out of the next turn
+/// into the wall. The search, at 200 steps/s, needs all its corrections
+/// to take out what its turns leave.
+pub(super) const STEER_MOST: i8 = 8;
+
 /// Wall readings (at most 32) whose majority gives the walls at a decision:
 /// those since the side sensors passed the post into the cell about to be
 /// entered (at 200 steps/s about 80 readings, at 0.5 m/s 27), else the
@@ -202,10 +210,13 @@ impl Firmware<'_> {
             }
             return;
         }
-        if want == 0 || self.request.1 < DEBOUNCE {
+        let most = if self.fast_table { STEER_MOST } else { i8::MAX };
+        if want == 0 || self.request.1 < DEBOUNCE || (self.steered + want).abs() > most {
             return;
         }
-        self.steer(want);
+        if self.steer(want) {
+            self.steered += want;
+        }
     }
 
     /// One posture correction: steers left (`want` < 0) or right by one

@@ -2,12 +2,13 @@
 
 extern crate std;
 use super::*;
-use crate::board::SENSORS;
+use crate::board::{SENSORS, SIDE_FAR, SIDE_NEAR, SIDE_NONE};
 use crate::brain::{Move, Strategy, Walls};
 use crate::maze::{Cell, CellSet, Dir, Side};
 use crate::mock::{MockBoard, THESIS, codes};
 use crate::motion::motor::Motor;
 use crate::motion::queue::QUEUE;
+use sensing::STEER_MOST;
 
 /// A corridor: walls left and right, open ahead.
 const CORRIDOR: Walls = Walls {
@@ -34,6 +35,11 @@ fn press_start(fw: &mut Firmware, hw: &mut MockBoard, walls: Walls) {
 
 /// The thesis robot's firmware in a 4 × 4 maze with the goal at (0, 3).
 fn corridor_firmware(tables: &Tables) -> Firmware<'_> {
+    corridor_firmware_of(THESIS, tables)
+}
+
+/// [`corridor_firmware`] with the constants `cfg`.
+fn corridor_firmware_of(cfg: Config, tables: &Tables) -> Firmware<'_> {
     let mut goals = CellSet::new();
     goals.insert(Cell::new(0, 3));
     let search = SearchConfig {
@@ -45,7 +51,7 @@ fn corridor_firmware(tables: &Tables) -> Firmware<'_> {
         strategy: Strategy::FloodFrl,
         trips: 4,
     };
-    Firmware::new(THESIS, tables, &search).unwrap()
+    Firmware::new(cfg, tables, &search).unwrap()
 }
 
 #[test]
@@ -252,7 +258,17 @@ fn drive_seeing<'t>(
     seen: impl Fn(i64) -> [u8; SENSORS],
     done: impl Fn(&Firmware, &MockBoard, bool) -> bool,
 ) -> (Firmware<'t>, MockBoard) {
-    let mut fw = corridor_firmware(tables);
+    drive(corridor_firmware(tables), |_| {}, seen, done)
+}
+
+/// [`drive_seeing`] with the firmware `fw`, and `set_off` applied to it
+/// once it has set off.
+fn drive<'t>(
+    mut fw: Firmware<'t>,
+    set_off: impl FnOnce(&mut Firmware),
+    seen: impl Fn(i64) -> [u8; SENSORS],
+    done: impl Fn(&Firmware, &MockBoard, bool) -> bool,
+) -> (Firmware<'t>, MockBoard) {
     let mut hw = MockBoard::new(THESIS.timer_hz);
     fw.start(&mut hw);
     for _ in 0..64 {
@@ -260,6 +276,7 @@ fn drive_seeing<'t>(
         fw.on_sensors(detected, &mut hw);
     }
     fw.poll(&mut hw);
+    set_off(&mut fw);
     fw.poll(&mut hw);
     loop {
         let right_fires = matches!(hw.due, [Some(l), Some(r)] if r < l);
@@ -433,4 +450,37 @@ fn a_late_mouse_is_put_back_on_its_line_by_the_front_wall_after_the_decision_and
     // the lead-in is no fix.
     let again = arc_start(&|step| step >= 95 && !(100..124).contains(&step)) - on_time;
     assert_eq!(again, 0);
+}
+
+#[test]
+fn in_a_fast_run_the_receivers_turn_the_mouse_by_at_most_five_degrees_on_a_straight() {
+    // The fast run's table, at the search's speeds (so that the mock's
+    // four IR periods a step hold), from the first straight on.
+    let cfg = Config {
+        fast_accel: THESIS.search_accel,
+        fast_top_speed: THESIS.search_speed,
+        fast_turn_speed: THESIS.search_speed,
+        ..THESIS
+    };
+    let tables = Tables::new(&cfg);
+    // Far from the left wall all the way (the right side open after the
+    // start): each straight steers left, a step in every gap of 12, until
+    // the corrections have turned the mouse by STEER_MOST steps. The
+    // second cell's straight (steps 117 to 344) would take 18; so does
+    // the search's, which has no such limit.
+    let seen = |step: i64| {
+        let right = if step < 10 { SIDE_NEAR } else { SIDE_NONE };
+        [SIDE_FAR, 0, 0, 0, right]
+    };
+    let steered_by = |fast: bool, step: i64| {
+        let fw = corridor_firmware_of(cfg, &tables);
+        let set_off = |fw: &mut Firmware| fw.fast_table = fast;
+        let (_, hw) = drive(fw, set_off, seen, |_, hw, right| {
+            right && hw.steps[0] >= step
+        });
+        hw.steps[1] - hw.steps[0]
+    };
+    let second = |fast: bool| steered_by(fast, 330) - steered_by(fast, 117);
+    assert_eq!(second(true), STEER_MOST as i64);
+    assert!(second(false) >= 18, "{}", second(false));
 }
