@@ -2,12 +2,11 @@
 
 mod common;
 
-use std::path::PathBuf;
 use std::process::Command;
 
 use common::{mousetwin, shared, stderr, stdout};
 
-fn temp(name: &str) -> PathBuf {
+fn temp(name: &str) -> tempfile::TempDir {
     common::temp("cli", name)
 }
 
@@ -49,7 +48,8 @@ fn every_command_has_help() {
 
 #[test]
 fn bad_input_fails_with_a_located_message() {
-    let dir = temp("bad");
+    let tmp = temp("bad");
+    let dir = tmp.path();
     let bad = dir.join("bad.txt");
     std::fs::write(&bad, "o---o---o\n|   |   |\no---x---o\n").unwrap();
     let o = mousetwin(&["solve", bad.to_str().unwrap()]);
@@ -86,7 +86,8 @@ fn bad_input_fails_with_a_located_message() {
 
 #[test]
 fn generate_validate_convert_and_compare_work_together() {
-    let dir = temp("flow");
+    let tmp = temp("flow");
+    let dir = tmp.path();
     let a = dir.join("a.txt");
     let o = mousetwin(&["maze", "generate", "--seed", "5", "-o", a.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
@@ -179,7 +180,8 @@ fn run_on_the_default_scene_reports_both_runs_and_exits_zero() {
 
 #[test]
 fn run_fails_with_a_located_message_on_a_bad_scene_and_non_zero_on_no_path() {
-    let dir = temp("scene");
+    let tmp = temp("scene");
+    let dir = tmp.path();
     let scene = dir.join("s.ron");
     std::fs::write(&scene, "(maze: \"m.txt\", robot: 3)").unwrap();
     let o = mousetwin(&["run", scene.to_str().unwrap()]);
@@ -206,7 +208,8 @@ fn validate_passes_on_the_default_robot() {
 
 #[test]
 fn run_writes_mcap_rerun_and_picture_files() {
-    let dir = temp("logs");
+    let tmp = temp("logs");
+    let dir = tmp.path();
     let (mcap, rrd, svg) = (
         dir.join("run.mcap"),
         dir.join("run.rrd"),
@@ -249,7 +252,8 @@ fn run_writes_mcap_rerun_and_picture_files() {
 
 #[test]
 fn ctrl_c_ends_a_logged_run_with_a_finished_mcap_file() {
-    let dir = temp("interrupt");
+    let tmp = temp("interrupt");
+    let dir = tmp.path();
     let mcap = dir.join("run.mcap");
     let child = Command::new(env!("CARGO_BIN_EXE_mousetwin"))
         .args(["run", "--headless", "--mcap", mcap.to_str().unwrap()])
@@ -277,7 +281,8 @@ fn ctrl_c_ends_a_logged_run_with_a_finished_mcap_file() {
 
 #[test]
 fn ctrl_c_stops_a_batch_promptly_keeping_every_finished_line_and_summarising_them() {
-    let dir = temp("batch-interrupt");
+    let tmp = temp("batch-interrupt");
+    let dir = tmp.path();
     let mazes = dir.join("mazes");
     std::fs::create_dir_all(&mazes).unwrap();
     for seed in 0..12 {
@@ -350,7 +355,8 @@ fn ctrl_c_stops_a_batch_promptly_keeping_every_finished_line_and_summarising_the
 
 #[test]
 fn batch_records_every_maze_even_bad_ones_and_shards_split_the_list() {
-    let dir = temp("batch");
+    let tmp = temp("batch");
+    let dir = tmp.path();
     let mazes = dir.join("mazes");
     std::fs::create_dir_all(&mazes).unwrap();
     for seed in ["1", "2"] {
@@ -441,7 +447,8 @@ fn batch_records_every_maze_even_bad_ones_and_shards_split_the_list() {
 
 #[test]
 fn sweep_runs_each_value_and_plots_fast_time_against_it() {
-    let dir = temp("sweep");
+    let tmp = temp("sweep");
+    let dir = tmp.path();
     let plot = dir.join("sweep.svg");
     let o = mousetwin(&[
         "sweep",
@@ -512,7 +519,8 @@ fn output_cut_short_by_a_closed_pipe_ends_quietly() {
 
 #[test]
 fn report_draws_a_batch_with_its_failed_maze_and_refuses_a_line_that_is_not_one() {
-    let dir = temp("report");
+    let tmp = temp("report");
+    let dir = tmp.path();
     let mazes = dir.join("mazes");
     std::fs::create_dir_all(&mazes).unwrap();
     let good = mazes.join("good.txt");

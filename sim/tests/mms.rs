@@ -24,7 +24,7 @@ fn mouse(name: &str) -> String {
 }
 
 /// A fresh directory for one test's files.
-fn temp(name: &str) -> PathBuf {
+fn temp(name: &str) -> tempfile::TempDir {
     common::temp("mms", name)
 }
 
@@ -33,7 +33,8 @@ fn flood_fill_mouse() -> String {
     static BUILT: std::sync::OnceLock<String> = std::sync::OnceLock::new();
     BUILT
         .get_or_init(|| {
-            let out = temp("cc").join("floodfill");
+            // Kept for the whole test run: every test that needs it shares it.
+            let out = temp("cc").keep().join("floodfill");
             let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
             let status = Command::new(cc)
                 .args(["-O2", "-Wall", "-Werror", "-o"])
@@ -250,7 +251,8 @@ fn a_python_wall_follower_solves_what_the_left_hand_rule_can_and_fails_the_rest(
 /// Runs the scripted mouse with `script` on `maze` (default: the
 /// default maze) and `behaviour`: the report and the replies it read.
 fn scripted(script: &str, behaviour: &str, args: &[&str]) -> (Value, Vec<String>) {
-    let dir = temp(&format!("script-{behaviour}"));
+    let tmp = temp(&format!("script-{behaviour}"));
+    let dir = tmp.path();
     let replies = dir.join("replies.txt");
     let mut all = vec!["mms"];
     all.extend(args);
@@ -453,7 +455,8 @@ fn a_mouse_that_hangs_on_one_maze_loses_no_other_result_of_a_batch() {
     let (Some(training), Some(halfsize)) = (shared("training"), shared("halfsize")) else {
         return;
     };
-    let dir = temp("batch");
+    let tmp = temp("batch");
+    let dir = tmp.path();
     let replies = dir.join("r.txt");
     let wide = training.join("practice-8x8-a.txt");
     // The half-size maze is 32 cells wide: there the mouse hangs.
@@ -614,7 +617,8 @@ fn the_flood_fill_mouse_drives_the_physical_robot_cleanly_through_classic_mazes(
 
 #[test]
 fn the_mouse_s_own_view_goes_into_the_logs_and_the_picture() {
-    let dir = temp("logs");
+    let tmp = temp("logs");
+    let dir = tmp.path();
     let (mcap, rrd, svg) = (dir.join("m.mcap"), dir.join("m.rrd"), dir.join("m.svg"));
     let (o, r) = host(
         &[
@@ -663,7 +667,8 @@ fn the_mouse_s_own_view_goes_into_the_logs_and_the_picture() {
 
 #[test]
 fn a_maze_file_that_does_not_read_is_reported_with_its_line_and_fails_the_run() {
-    let dir = temp("bad-maze");
+    let tmp = temp("bad-maze");
+    let dir = tmp.path();
     let bad = dir.join("bad.txt");
     std::fs::write(&bad, "o---o\n| x |\n").unwrap();
     let good = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenes/mazes/twin-2013.txt");

@@ -4,12 +4,13 @@
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
-/// A fresh directory for one test's files, `mousetwin-<test set>-<pid>-<name>`.
-pub fn temp(set: &str, name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("mousetwin-{set}-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("a temporary directory");
-    dir
+/// A fresh directory for one test's files, `mousetwin-<test set>-<name>-…`
+/// in the system's temporary directory, removed when dropped.
+pub fn temp(set: &str, name: &str) -> tempfile::TempDir {
+    tempfile::Builder::new()
+        .prefix(&format!("mousetwin-{set}-{name}-"))
+        .tempdir()
+        .expect("a temporary directory")
 }
 
 /// Runs `mousetwin` with `args`.
