@@ -308,10 +308,11 @@ impl Firmware<'_> {
         // Seen where it would be for a mouse on time, and for more than a
         // flicker (whether it held or not, as dropouts break it), the
         // level seen again on the lead-in is not at its distance.
-        let near_nm = (self.cfg.edge_at_front_um as u64 + 5_000) * 1000;
-        let near = self.drives[0].remaining() as u64 * self.cfg.step_nm as u64 <= near_nm;
-        if front && near && self.both(|s| s.to_edge) {
-            self.edge_seen = self.edge_seen.saturating_add(1);
+        if front && self.both(|s| s.to_edge) {
+            let near_nm = (self.cfg.edge_at_front_um as u64 + 5_000) * 1000;
+            if self.drives[0].remaining() as u64 * self.cfg.step_nm as u64 <= near_nm {
+                self.edge_seen = self.edge_seen.saturating_add(1);
+            }
         }
     }
 
