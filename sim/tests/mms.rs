@@ -588,9 +588,8 @@ fn the_flood_fill_mouse_drives_the_physical_robot_cleanly_through_classic_mazes(
         stderr(&o)
     );
     // The report counts the wall answers the firmware had read and those
-    // the true maze contradicts: a wall the firmware misread (on the whole
-    // classic set 5 of 292 773, docs/mms.md), never more than one in a
-    // thousand, each named with its cell and side.
+    // the true maze contradicts, each named with its cell and side: none
+    // (on the whole classic set none of 294 861, docs/mms.md).
     let count = |k: &str| -> u64 {
         reports
             .iter()
@@ -608,11 +607,11 @@ fn the_flood_fill_mouse_drives_the_physical_robot_cleanly_through_classic_mazes(
         );
     }
     assert!(count("read") > 100 * reports.len() as u64);
-    assert!(
-        count("wrong") * 1000 <= count("read"),
-        "{} wrong",
-        count("wrong")
-    );
+    let wrong: Vec<_> = reports
+        .iter()
+        .flat_map(|r| r["physics"]["walls"]["wrong_at"].as_array().unwrap())
+        .collect();
+    assert_eq!(count("wrong"), 0, "{wrong:?}");
 }
 
 #[test]

@@ -135,6 +135,8 @@ pub struct Firmware<'t> {
     /// Posture corrections the receivers asked for on this straight, net
     /// (+ to the right): the heading they have turned the mouse by.
     steered: i8,
+    /// The corrections to one side since the mouse left its line.
+    episode: sensing::Episode,
     decide_now: bool,
     next_move: Option<Move>,
     since_skip: u16,
@@ -227,6 +229,7 @@ impl<'t> Firmware<'t> {
             half_steps_owed: 0,
             request: (0, 0),
             steered: 0,
+            episode: sensing::Episode::default(),
             aligned: false,
             residual_nm: 0,
             facing_out: false,

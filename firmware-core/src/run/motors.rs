@@ -3,6 +3,7 @@
 
 use super::RunState;
 use super::moves::Place;
+use super::sensing::Episode;
 use super::{Firmware, LOOKAHEAD};
 use crate::board::Board;
 use crate::brain::Outcome;
@@ -63,6 +64,7 @@ impl<'t> Firmware<'t> {
         // one the handler set the mouse down with.
         self.faces = [None; 2];
         self.heading_owed = 0;
+        self.episode = Episode::default();
     }
 
     pub(super) fn table(&self) -> &'t AccelTable {
@@ -103,6 +105,7 @@ impl<'t> Firmware<'t> {
                 if !seg.straight {
                     // A posture correction belongs to the straight it was for.
                     self.drives[m].cancel_correction();
+                    self.episode = Episode::default();
                 }
                 let (_, turn) = self.cruise();
                 let counts = self.drives[m].begin(seg.legs[m], self.table(), turn);

@@ -38,6 +38,43 @@ pub(super) const STEER_MOST: i8 = 8;
 /// change the map.
 pub(super) const VOTE: u8 = 32;
 
+/// The posture corrections to one side in the search since the receivers
+/// said the mouse had left its line, over the distance since.
+///
+/// Back over the same edge of its band, the mouse has moved as far across
+/// one way as the other, so its heading when it left was minus the mean of
+/// what the corrections had turned it by (in steps, over distance), and
+/// its heading now is the corrections' excess over that mean. The thesis'
+/// rule keeps it, and it carries the mouse across to the other side (a
+/// correction is a step, 0.6°; a cell of them, 12°): the firmware turns
+/// it back. Not in fast runs, where [`STEER_MOST`] bounds the heading
+/// instead: with the turn back there too, 408 of the 415 classic mazes
+/// ended cleanly (412 without), and 212 fast runs went over the lateral
+/// grip margin (24).
+#[derive(Clone, Copy, Default)]
+pub(super) struct Episode {
+    /// The side the corrections steer to (+ right), 0 when none.
+    side: i8,
+    /// Corrections made since it began.
+    steered: i8,
+    /// The odometer when last counted.
+    at: u32,
+    /// The corrections made, times the steps driven with them.
+    sum: i32,
+    /// Steps driven since it began.
+    len: u32,
+    /// IR periods in a row the receivers have said the mouse is on its
+    /// line (a period they say nothing, no wall seen, does not count).
+    on_line: u8,
+}
+
+/// IR periods in a row the receivers must say the mouse is back on its
+/// line before it turns back an [`Episode`]'s heading: a receiver that
+/// drops out while the other sees its wall says so too, and at 20 %
+/// dropouts 12 periods (6 of its far level) drop out together once in
+/// 15 000 periods.
+const ON_LINE: u8 = 4 * DEBOUNCE;
+
 /// A sensor change that fixes the mouse's position once it has held for
 /// [`DEBOUNCE`] samples.
 #[derive(Clone, Copy)]
@@ -194,10 +231,14 @@ impl Firmware<'_> {
             (false, true) => 1,
             _ => 0,
         };
-        if want != 0 && want == self.request.0 {
+        if want == self.request.0 {
             self.request.1 = self.request.1.saturating_add(1);
         } else {
             self.request = (want, 1);
+        }
+        if !self.fast_table {
+            let in_band = !steer_left && !steer_right && (l != SIDE_NONE || r != SIDE_NONE);
+            self.follow_episode(in_band);
         }
         if self.since_skip < self.cfg.posture_gap {
             return;
@@ -216,6 +257,45 @@ impl Firmware<'_> {
         }
         if self.steer(want) {
             self.steered += want;
+            if self.episode.side == want {
+                self.episode.steered = self.episode.steered.saturating_add(want);
+            }
+        }
+    }
+
+    /// Counts the corrections of an [`Episode`]; when the receivers say
+    /// the mouse is back inside its band, owes the heading left over.
+    fn follow_episode(&mut self, in_band: bool) {
+        let e = &mut self.episode;
+        let moved = self.odometer.wrapping_sub(e.at);
+        e.at = self.odometer;
+        if e.side != 0 {
+            e.sum = e.sum.saturating_add(e.steered as i32 * moved as i32);
+            e.len = e.len.saturating_add(moved);
+        }
+        let (want, held) = self.request;
+        if in_band {
+            e.on_line = e.on_line.saturating_add(1);
+        } else if want != 0 {
+            e.on_line = 0;
+        }
+        if e.side != 0 && e.on_line >= ON_LINE {
+            if e.len > 0 {
+                let len = e.len as i32;
+                let mean = (2 * e.sum + e.side as i32 * len) / (2 * len);
+                let excess = e.steered as i32 - mean;
+                self.heading_owed = (self.heading_owed as i32 - excess).clamp(-8, 8) as i8;
+            }
+            *e = Episode::default();
+        }
+        // Steering to one side: an episode begins (again, once the mouse
+        // has crossed to the other side).
+        if held >= DEBOUNCE && want != 0 && want != self.episode.side {
+            self.episode = Episode {
+                side: want,
+                at: self.odometer,
+                ..Episode::default()
+            };
         }
     }
 
@@ -358,6 +438,7 @@ impl Firmware<'_> {
         let track_nm = self.cfg.track_um as i64 * 1000;
         let owed = apart_nm * track_nm / width_nm;
         self.heading_owed = ((owed + owed.signum() * step / 2) / step).clamp(-8, 8) as i8;
+        self.episode = Episode::default();
     }
 
     /// What a sensor's code says for alignment: a wall seen (side

@@ -484,3 +484,37 @@ fn in_a_fast_run_the_receivers_turn_the_mouse_by_at_most_five_degrees_on_a_strai
     assert_eq!(second(true), STEER_MOST as i64);
     assert!(second(false) >= 18, "{}", second(false));
 }
+
+#[test]
+fn back_on_its_line_the_mouse_turns_back_what_its_corrections_turned_it_by_beyond_their_mean() {
+    // Far from the left wall (the right side open after the start) from
+    // step 10 to 150, on its line from then on. The corrections (one in
+    // each gap of 12 steps) have turned the mouse by 13 steps at step 150,
+    // and by 7 on average over the steps since they began: it has come
+    // back as far as it went out, so it pointed 7 steps right when it left
+    // its line and points 6 left now. Back on its line it turns back those
+    // 6, where the thesis' rule keeps all 13 and carries it on across.
+    // A wall that ends instead says nothing of the line: the heading is
+    // kept.
+    let seen = |back: u8| {
+        move |step: i64| {
+            let right = if step < 10 { SIDE_NEAR } else { SIDE_NONE };
+            let left = match step {
+                ..10 => SIDE_NEAR,
+                10..150 => SIDE_FAR,
+                _ => back,
+            };
+            [left, 0, 0, 0, right]
+        }
+    };
+    let tables = Tables::new(&THESIS);
+    let steered_at = |back: u8, step: i64| {
+        let (_, hw) = drive_seeing(&tables, seen(back), |_, hw, right| {
+            right && hw.steps[0] >= step
+        });
+        hw.steps[1] - hw.steps[0]
+    };
+    assert_eq!(steered_at(SIDE_NEAR, 150), 13);
+    assert_eq!(steered_at(SIDE_NEAR, 330), 7);
+    assert_eq!(steered_at(SIDE_NONE, 330), 13);
+}
