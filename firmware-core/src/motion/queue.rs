@@ -19,17 +19,39 @@ pub(crate) struct Segment {
     pub legs: [Leg; 2],
     /// Read the walls and decide near its end.
     pub decide: bool,
-    /// A move's straight that ends at a cell edge: the front wall's edge
-    /// level fixes where (before the decision and after it).
-    pub to_edge: bool,
-    /// A turn's lead-in straight toward a front wall the decision read: a
-    /// mouse late to the edge sees the wall's edge level on it, which then
+    /// What the segment is, if a straight (both wheels forward); else an
+    /// arc or a pivot.
+    pub straight: Option<Straight>,
+}
+
+impl Segment {
+    /// A straight of this kind.
+    pub fn is(&self, kind: Straight) -> bool {
+        self.straight == Some(kind)
+    }
+
+    /// A straight at speed, which posture correction and post fixes apply
+    /// to (not the stop on the front wall).
+    pub fn steered(&self) -> bool {
+        self.straight.is_some_and(|k| k != Straight::Stop)
+    }
+}
+
+/// What a straight is for, which says what may fix its length.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Straight {
+    /// A move's straight to a cell edge, with the decision near its end:
+    /// the front wall's edge level fixes where the edge is (before the
+    /// decision and after it).
+    ToEdge,
+    /// A turn's lead-in toward a front wall the decision read: a mouse
+    /// late to the edge sees the wall's edge level on it, which then
     /// fixes where the arc begins.
-    pub lead_in: bool,
-    /// Straight, both wheels forward: posture correction applies.
-    pub straight: bool,
-    /// Stop on the front wall.
-    pub align: bool,
+    LeadIn,
+    /// Any other straight at speed: a lead-in with no front wall, a brake.
+    Plain,
+    /// To rest, aligned on the front wall.
+    Stop,
 }
 
 /// The queue had no room: the segment was not queued.

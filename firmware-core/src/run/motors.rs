@@ -9,7 +9,7 @@ use crate::board::Board;
 use crate::brain::Outcome;
 use crate::motion::accel::AccelTable;
 use crate::motion::motor::Motor;
-use crate::motion::queue::Segment;
+use crate::motion::queue::{Segment, Straight};
 
 impl<'t> Firmware<'t> {
     /// A motor's timer compare match: issue its step, program the next.
@@ -94,15 +94,15 @@ impl<'t> Firmware<'t> {
         self.front_fixed = false;
         match self.queue.take(m) {
             Some(seg) => {
-                if seg.align {
+                if seg.is(Straight::Stop) {
                     self.aligned = false;
                 }
-                if !seg.lead_in {
+                if !seg.is(Straight::LeadIn) {
                     self.edge_seen = 0;
                 }
                 self.steered = 0;
                 self.current[m] = Some(seg);
-                if !seg.straight {
+                if seg.straight.is_none() {
                     // A posture correction belongs to the straight it was for.
                     self.drives[m].cancel_correction();
                     self.episode = Episode::default();

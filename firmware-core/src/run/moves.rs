@@ -7,7 +7,7 @@ use super::Firmware;
 use crate::brain::Move;
 use crate::maze::Rel;
 use crate::motion::motor::{Leg, Profile};
-use crate::motion::queue::Segment;
+use crate::motion::queue::{Segment, Straight};
 
 /// How a move's last straight ends.
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -27,19 +27,6 @@ pub(super) enum Place {
     Edge,
     /// At rest at a cell centre.
     Centre,
-}
-
-/// What a straight is for, which says what may fix its length.
-#[derive(Clone, Copy, PartialEq, Eq)]
-pub(super) enum Straight {
-    /// A move's straight to a cell edge, with the decision near its end.
-    ToEdge,
-    /// A turn's lead-in toward a front wall the decision read.
-    LeadIn,
-    /// Any other straight at speed: a lead-in with no front wall, a brake.
-    Plain,
-    /// To rest, aligned on the front wall.
-    Stop,
 }
 
 /// A quarter of the circumference of radius `r_um`, µm (π ≈ 355/113).
@@ -163,10 +150,7 @@ impl Firmware<'_> {
         self.push(Segment {
             legs: [leg, leg],
             decide: kind == Straight::ToEdge,
-            to_edge: kind == Straight::ToEdge,
-            lead_in: kind == Straight::LeadIn,
-            straight: true,
-            align: kind == Straight::Stop,
+            straight: Some(kind),
         });
     }
 
@@ -232,10 +216,7 @@ impl Firmware<'_> {
         self.push(Segment {
             legs,
             decide: false,
-            to_edge: false,
-            lead_in: false,
-            straight: false,
-            align: false,
+            straight: None,
         });
         self.place = Place::Edge;
     }
@@ -259,10 +240,7 @@ impl Firmware<'_> {
         self.push(Segment {
             legs: [leg(!left_back), leg(left_back)],
             decide: false,
-            to_edge: false,
-            lead_in: false,
-            straight: false,
-            align: false,
+            straight: None,
         });
         self.place = Place::Centre;
     }

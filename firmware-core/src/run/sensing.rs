@@ -8,6 +8,7 @@ use crate::board::Board;
 use crate::board::{DIAG_CLOSE, FRONT_EDGE, FRONT_NEAR, SENSORS, SIDE_FAR, SIDE_NEAR, SIDE_NONE};
 use crate::brain::Walls;
 use crate::motion::motor::Motor;
+use crate::motion::queue::Straight;
 
 /// IR periods in a row that must agree before the firmware acts on them:
 /// the same posture correction, a post's face, the front wall's distance.
@@ -145,7 +146,7 @@ impl Firmware<'_> {
     /// wall with its near level (the stop is timed by it).
     fn schedule(&self) -> [u8; SENSORS] {
         let k = self.periods & 1;
-        let front = match (k, self.both(|s| s.align)) {
+        let front = match (k, self.both(|s| s.is(Straight::Stop))) {
             (0, _) => 0,
             (_, true) => 2,
             (_, false) => 1,
@@ -164,7 +165,7 @@ impl Firmware<'_> {
         };
         match &self.current[m] {
             None => true,
-            Some(seg) if seg.straight => {
+            Some(seg) if seg.straight.is_some() => {
                 self.drives[m].remaining() as u64 * self.cfg.step_nm as u64
                     <= self.cfg.edge_at_wall_end_um as u64 * 1000
             }
@@ -210,7 +211,7 @@ impl Firmware<'_> {
     /// with one side wall that side's sensor alone says "too far". One
     /// motor's timer then skips one step.
     pub(super) fn correct_posture(&mut self) {
-        if !self.both(|s| s.straight && !s.align) {
+        if !self.both(|s| s.steered()) {
             return;
         }
         let [l, dl, f, dr, r] = self.levels;
@@ -359,7 +360,7 @@ impl Firmware<'_> {
                 self.held[k].saturating_add(1)
             };
         }
-        if !self.both(|s| s.straight && !s.align) {
+        if !self.both(|s| s.steered()) {
             return;
         }
         self.measure_heading(changed);
@@ -381,14 +382,15 @@ impl Firmware<'_> {
         // seen again) is not at that distance.
         let front = self.state_of(&self.levels, 2);
         let seen = self.edge_seen >= 2 * DEBOUNCE;
-        let fixes = self.both(|s| s.to_edge) || self.both(|s| s.lead_in) && !seen;
+        let fixes =
+            self.both(|s| s.is(Straight::ToEdge)) || self.both(|s| s.is(Straight::LeadIn)) && !seen;
         if changed[1] && front && fixes && !self.front_fixed {
             self.watch(2, self.cfg.edge_at_front_um, false);
         }
         // Seen where it would be for a mouse on time, and for more than a
         // flicker (whether it held or not, as dropouts break it), the
         // level seen again on the lead-in is not at its distance.
-        if front && self.both(|s| s.to_edge) {
+        if front && self.both(|s| s.is(Straight::ToEdge)) {
             let near_nm = (self.cfg.edge_at_front_um as u64 + 5_000) * 1000;
             if self.drives[0].remaining() as u64 * self.cfg.step_nm as u64 <= near_nm {
                 self.edge_seen = self.edge_seen.saturating_add(1);
@@ -470,10 +472,9 @@ impl Firmware<'_> {
     pub(super) fn confirm_pending(&mut self) {
         let Some(mut p) = self.pending else { return };
         let holds = if p.stop {
-            self.levels[2] & FRONT_NEAR != 0 && self.both(|s| s.align)
+            self.levels[2] & FRONT_NEAR != 0 && self.both(|s| s.is(Straight::Stop))
         } else {
-            self.both(|s| s.straight && !s.align)
-                && self.state_of(&self.levels, p.sensor) == p.state
+            self.both(|s| s.steered()) && self.state_of(&self.levels, p.sensor) == p.state
         };
         if !holds {
             if p.stop {
@@ -502,7 +503,7 @@ impl Firmware<'_> {
         let cell_nm = self.cfg.cell_mm as i64 * 1_000_000;
         let left_nm = self.drives[0].remaining() as i64 * step;
         let lead_in = self.current[0]
-            .filter(|s| s.lead_in && p.sensor == 2)
+            .filter(|s| s.is(Straight::LeadIn) && p.sensor == 2)
             .map(|s| s.legs[0].steps);
         let (to_edge, most) = match (lead_in, left_nm % cell_nm) {
             // On a lead-in the edge is behind: the mouse is late by what
@@ -532,7 +533,8 @@ impl Firmware<'_> {
     /// On a stopping straight, the first "wall near" from the front sensor
     /// (once confirmed) fixes the distance left to the stop point.
     pub(super) fn align_on_front_wall(&mut self) {
-        if self.aligned || self.levels[2] & FRONT_NEAR == 0 || !self.both(|s| s.align) {
+        if self.aligned || self.levels[2] & FRONT_NEAR == 0 || !self.both(|s| s.is(Straight::Stop))
+        {
             return;
         }
         self.aligned = true;

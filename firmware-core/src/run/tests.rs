@@ -428,9 +428,12 @@ fn a_late_mouse_is_put_back_on_its_line_by_the_front_wall_after_the_decision_and
             c
         };
         let (fw, hw) = drive_seeing(&tables, seen, |fw, hw, _| {
-            fw.current[0].is_some_and(|s| !s.straight) || hw.steps[0] > 400
+            fw.current[0].is_some_and(|s| s.straight.is_none()) || hw.steps[0] > 400
         });
-        assert!(fw.current[0].is_some_and(|s| !s.straight), "no arc");
+        assert!(
+            fw.current[0].is_some_and(|s| s.straight.is_none()),
+            "no arc"
+        );
         hw.steps[0]
     };
     let on_time = arc_start(&|step| step >= 95);
