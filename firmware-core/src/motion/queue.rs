@@ -32,7 +32,7 @@ impl Segment {
 
     /// A straight at speed, which posture correction and post fixes apply
     /// to (not the stop on the front wall).
-    pub fn steered(&self) -> bool {
+    pub fn at_speed(&self) -> bool {
         self.straight.is_some_and(|k| k != Straight::Stop)
     }
 }

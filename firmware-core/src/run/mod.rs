@@ -132,8 +132,9 @@ pub struct Firmware<'t> {
     /// Posture corrections owed to the heading the side sensors measured
     /// at a post line (+ to the right).
     heading_owed: i8,
-    /// Posture corrections the receivers asked for on this straight, net
-    /// (+ to the right): the heading they have turned the mouse by.
+    /// Posture corrections the receivers asked for on this straight of a
+    /// fast run, net (+ to the right): the heading they have turned the
+    /// mouse by.
     steered: i8,
     /// The corrections to one side since the mouse left its line.
     episode: sensing::Episode,

@@ -32,6 +32,11 @@ fn hold(sensor: usize) -> u8 {
 /// to take out what its turns leave.
 pub(super) const STEER_MOST: i8 = 8;
 
+/// Most posture corrections owed to a heading at once (5°): a measured
+/// heading beyond it is not one post line (see `measure_heading`), and an
+/// [`Episode`] turns back at most that much.
+const OWED_MOST: i32 = 8;
+
 /// Wall readings (at most 32) whose majority gives the walls at a decision:
 /// those since the side sensors passed the post into the cell about to be
 /// entered (at 200 steps/s about 80 readings, at 0.5 m/s 27), else the
@@ -49,9 +54,10 @@ pub(super) const VOTE: u8 = 32;
 /// rule keeps it, and it carries the mouse across to the other side (a
 /// correction is a step, 0.6°; a cell of them, 12°): the firmware turns
 /// it back. Not in fast runs, where [`STEER_MOST`] bounds the heading
-/// instead: with the turn back there too, 408 of the 415 classic mazes
-/// ended cleanly (412 without), and 212 fast runs went over the lateral
-/// grip margin (24).
+/// instead: with the turn back there too (in a first form, on the line
+/// after 3 periods), 408 of the 415 classic mazes ended cleanly against
+/// 412 before it, and 212 clean runs went over the lateral grip margin
+/// against 24.
 #[derive(Clone, Copy, Default)]
 pub(super) struct Episode {
     /// The side the corrections steer to (+ right), 0 when none.
@@ -211,7 +217,7 @@ impl Firmware<'_> {
     /// with one side wall that side's sensor alone says "too far". One
     /// motor's timer then skips one step.
     pub(super) fn correct_posture(&mut self) {
-        if !self.both(|s| s.steered()) {
+        if !self.both(|s| s.at_speed()) {
             return;
         }
         let [l, dl, f, dr, r] = self.levels;
@@ -252,12 +258,16 @@ impl Firmware<'_> {
             }
             return;
         }
-        let most = if self.fast_table { STEER_MOST } else { i8::MAX };
-        if want == 0 || self.request.1 < DEBOUNCE || (self.steered + want).abs() > most {
+        // Counted in fast runs only, where it is bounded (the search's is
+        // not, and would overflow on a long straight).
+        let limited = self.fast_table && (self.steered + want).abs() > STEER_MOST;
+        if want == 0 || self.request.1 < DEBOUNCE || limited {
             return;
         }
         if self.steer(want) {
-            self.steered += want;
+            if self.fast_table {
+                self.steered += want;
+            }
             if self.episode.side == want {
                 self.episode.steered = self.episode.steered.saturating_add(want);
             }
@@ -285,7 +295,8 @@ impl Firmware<'_> {
                 let len = e.len as i32;
                 let mean = (2 * e.sum + e.side as i32 * len) / (2 * len);
                 let excess = e.steered as i32 - mean;
-                self.heading_owed = (self.heading_owed as i32 - excess).clamp(-8, 8) as i8;
+                self.heading_owed =
+                    (self.heading_owed as i32 - excess).clamp(-OWED_MOST, OWED_MOST) as i8;
             }
             *e = Episode::default();
         }
@@ -360,7 +371,7 @@ impl Firmware<'_> {
                 self.held[k].saturating_add(1)
             };
         }
-        if !self.both(|s| s.steered()) {
+        if !self.both(|s| s.at_speed()) {
             return;
         }
         self.measure_heading(changed);
@@ -439,7 +450,8 @@ impl Firmware<'_> {
         // Corrections = θ / (step/track) = apart·track / (W·step).
         let track_nm = self.cfg.track_um as i64 * 1000;
         let owed = apart_nm * track_nm / width_nm;
-        self.heading_owed = ((owed + owed.signum() * step / 2) / step).clamp(-8, 8) as i8;
+        let most = OWED_MOST as i64;
+        self.heading_owed = ((owed + owed.signum() * step / 2) / step).clamp(-most, most) as i8;
         self.episode = Episode::default();
     }
 
@@ -474,7 +486,7 @@ impl Firmware<'_> {
         let holds = if p.stop {
             self.levels[2] & FRONT_NEAR != 0 && self.both(|s| s.is(Straight::Stop))
         } else {
-            self.both(|s| s.steered()) && self.state_of(&self.levels, p.sensor) == p.state
+            self.both(|s| s.at_speed()) && self.state_of(&self.levels, p.sensor) == p.state
         };
         if !holds {
             if p.stop {
