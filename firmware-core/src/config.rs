@@ -61,6 +61,11 @@ pub struct Config {
     pub edge_at_wall_start_um: u32,
     /// Fewest left-motor steps between two posture corrections.
     pub posture_gap: u16,
+    /// Half the period at which the body rings in yaw on its tyres and
+    /// motors, µs: faster than the search speed a posture correction is
+    /// made in two halves this far apart, so that the ringing the first
+    /// starts the second cancels (0: in one piece).
+    pub yaw_half_period_us: u32,
     /// Time kept in hand to start a fast run (the run, the way home and a
     /// margin), ms: no fast run starts later than `time_limit_ms` less it.
     pub reserve_ms: u32,

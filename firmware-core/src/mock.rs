@@ -39,6 +39,7 @@ pub const THESIS: Config = Config {
     edge_at_wall_end_um: 39_000,
     edge_at_wall_start_um: 51_000,
     posture_gap: 12,
+    yaw_half_period_us: 44_800,
     reserve_ms: 60_000,
     fast_runs: 1,
     time_limit_ms: 900_000,

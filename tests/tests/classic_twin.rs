@@ -4,7 +4,8 @@
 //! the whole classic set is 95 % clean, see README), and on each clean
 //! one the mouse drives the same cells in the same order as the grid
 //! twin's brain decides with the same settings: the unchanged firmware,
-//! seen by two twins. All of the mazes: `mousetwin batch`.
+//! seen by two twins; the peak lateral acceleration of each clean one
+//! stays under the grip margin. All of the mazes: `mousetwin batch`.
 
 use firmware_core::Cell;
 use mousetwin::mazefile::MazeFile;
@@ -87,6 +88,15 @@ fn a_classic_sample_completes_cleanly_on_the_grid_twins_cells() {
             ("fast", timed.cells),
             "{}",
             maze.name
+        );
+        // Issue 12: the tyres are asked for no more than the grip margin,
+        // on straights (where posture corrections made the body ring in
+        // yaw) as in turns.
+        assert!(
+            r.peak_lateral_mu_g < base.robot.grip_margin,
+            "{}: peak lateral {:.3} μ·g",
+            maze.name,
+            r.peak_lateral_mu_g
         );
     }
 }

@@ -115,6 +115,25 @@ fn the_turn_calibration_in_the_robot_file_is_what_the_twin_measures() {
 }
 
 #[test]
+fn the_yaw_half_period_the_firmware_shapes_corrections_by_is_what_the_twin_rings_at() {
+    let r = robot();
+    for (name, p) in &r.profiles {
+        let ring = physics_checks::yaw_ringing(&r, p);
+        let off = p.yaw_half_period_ms / ring.half_period_ms - 1.0;
+        assert!(
+            off.abs() < 0.05,
+            "{name}: {} ms against {ring:?}",
+            p.yaw_half_period_ms
+        );
+        // Lightly damped: an unshaped correction swings the body past its
+        // new heading by most of the step; the shaped one hardly at all.
+        assert!(ring.damping_ratio < 0.15, "{name}: {ring:?}");
+        assert!(ring.overshoot_deg > 0.4, "{name}: {ring:?}");
+        assert!(ring.shaped_swing_deg < 0.1, "{name}: {ring:?}");
+    }
+}
+
+#[test]
 fn the_whole_validation_passes_on_the_default_robot() {
     let r = robot();
     let v = physics_checks::validate(&r);

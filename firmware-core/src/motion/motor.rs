@@ -58,6 +58,9 @@ pub(crate) struct Tick {
     pub leg_done: bool,
 }
 
+/// Second halves of shaped corrections a drive can have pending.
+const ECHOES: usize = 4;
+
 /// The drive state of one motor.
 #[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct Drive {
@@ -66,7 +69,11 @@ pub(crate) struct Drive {
     leg: Option<Leg>,
     remaining: u32,
     skip: bool,
+    /// Intervals still to be made 1/8 longer.
     stretch: u8,
+    /// Steps until each pending second half of a shaped lag begins (0:
+    /// none).
+    echoes: [u16; ECHOES],
 }
 
 impl Drive {
@@ -127,15 +134,33 @@ impl Drive {
         fresh
     }
 
-    /// Falls `eighths`/8 of a step behind gently: each of the next
-    /// `eighths` intervals is 1/8 longer (at speed, a skipped step would
-    /// jolt the rotor out of step). False if a correction is pending.
-    pub fn lag(&mut self, eighths: u8) -> bool {
-        let fresh = !self.skip && self.stretch == 0 && self.leg.is_some() && eighths > 0;
+    /// Falls a step behind gently: each of the next 8 intervals is 1/8
+    /// longer (at speed, a skipped step would jolt the rotor out of
+    /// step). False if a correction is pending.
+    pub fn lag(&mut self) -> bool {
+        let fresh = !self.skip && self.stretch == 0 && self.leg.is_some();
         if fresh {
-            self.stretch = eighths;
+            self.stretch = 8;
         }
         fresh
+    }
+
+    /// Falls a step behind in two halves `apart` steps apart: the next 4
+    /// intervals are 1/8 longer, and the 4 from `apart` steps on. With
+    /// `apart` half the period the body rings at on its tyres and motors,
+    /// the second half cancels the ringing the first starts (two-impulse,
+    /// zero-vibration input shaping). Corrections may overlap; false if
+    /// one is being stretched or none more can be pending.
+    pub fn lag_shaped(&mut self, apart: u16) -> bool {
+        let free = self.echoes.iter().position(|&e| e == 0);
+        let fresh = !self.skip && self.stretch == 0 && self.leg.is_some();
+        let Some(free) = free.filter(|_| fresh) else {
+            return false;
+        };
+        self.stretch = 4;
+        // Counted down from the first half's first interval.
+        self.echoes[free] = apart.saturating_add(1);
+        true
     }
 
     /// Whether the leg cruises at its top index with more than `margin`
@@ -153,6 +178,7 @@ impl Drive {
     pub fn cancel_correction(&mut self) {
         self.skip = false;
         self.stretch = 0;
+        self.echoes = [0; ECHOES];
     }
 
     /// The timer count of the current speed (unscaled).
@@ -235,6 +261,12 @@ impl Drive {
             let (num, den, ramp) = (num as u64, den.max(1) as u64, ramp.max(1) as u64);
             let edge = k.min(leg.steps as u64 + 1 - k).min(ramp);
             c = c * (den * ramp + (num.saturating_sub(den)) * edge) / (den * ramp);
+        }
+        for e in self.echoes.iter_mut().filter(|e| **e > 0) {
+            *e -= 1;
+            if *e == 0 {
+                self.stretch += 4;
+            }
         }
         if self.stretch > 0 {
             self.stretch -= 1;
@@ -321,5 +353,71 @@ mod tests {
         assert_eq!(d.tick(&table).0.pulse, Some(false));
         let (last, next) = d.tick(&table);
         assert!(last.leg_done && next.is_none());
+    }
+
+    /// The counts of the next `n` steps of a drive cruising at `count`,
+    /// as multiples of 1/8 of it beyond it.
+    fn eighths_late<const N: usize>(d: &mut Drive, table: &AccelTable, count: u32) -> [u32; N] {
+        core::array::from_fn(|_| (d.tick(table).1.unwrap() - count) / (count / 8))
+    }
+
+    fn cruising(table: &AccelTable) -> (Drive, u32) {
+        let mut d = Drive::default();
+        let top = 50;
+        d.begin(
+            Leg {
+                steps: 400,
+                forward: true,
+                profile: Profile::Ramp { top, end: 0 },
+            },
+            table,
+            0,
+        );
+        for _ in 0..top {
+            d.tick(table);
+        }
+        assert!(d.cruising(100));
+        (d, table.count(top))
+    }
+
+    #[test]
+    fn a_lag_stretches_eight_intervals_and_a_shaped_one_two_halves_apart() {
+        let table = AccelTable::new(50_000_000, 4000);
+        let (mut d, c) = cruising(&table);
+        assert!(d.lag());
+        assert!(!d.lag_shaped(10), "one correction at a time is stretched");
+        assert_eq!(
+            eighths_late::<10>(&mut d, &table, c),
+            [1, 1, 1, 1, 1, 1, 1, 1, 0, 0]
+        );
+
+        let (mut d, c) = cruising(&table);
+        assert!(d.lag_shaped(10));
+        let late = eighths_late::<16>(&mut d, &table, c);
+        assert_eq!(late, [1, 1, 1, 1, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 0, 0]);
+        // Either way the whole correction is one interval.
+        assert_eq!(late.iter().sum::<u32>(), 8);
+    }
+
+    #[test]
+    fn shaped_corrections_overlap_and_their_halves_add_up() {
+        let table = AccelTable::new(50_000_000, 4000);
+        let (mut d, c) = cruising(&table);
+        assert!(d.lag_shaped(10));
+        eighths_late::<6>(&mut d, &table, c);
+        // Six steps on, a second one starts while the first's second half
+        // is pending: that half comes 4 steps later, on top of nothing.
+        assert!(d.lag_shaped(10));
+        let late = eighths_late::<16>(&mut d, &table, c);
+        assert_eq!(late, [1, 1, 1, 1, 1, 1, 1, 1, 0, 0, 1, 1, 1, 1, 0, 0]);
+        // No more than four can be pending; cancelling drops them.
+        let (mut d, c) = cruising(&table);
+        for _ in 0..ECHOES {
+            assert!(d.lag_shaped(40));
+            eighths_late::<4>(&mut d, &table, c);
+        }
+        assert!(!d.lag_shaped(40));
+        d.cancel_correction();
+        assert_eq!(eighths_late::<50>(&mut d, &table, c).iter().sum::<u32>(), 0);
     }
 }

@@ -325,8 +325,14 @@ impl Firmware<'_> {
         let fast =
             self.drives[m].counts_now(self.table()) < self.cfg.timer_hz / self.cfg.search_speed;
         let done = if fast {
+            let apart = self.shaping_apart(m);
             let d = &mut self.drives[m];
-            let lagged = d.cruising(8) && d.lag(8);
+            // Shaped where both halves fit before the leg slows down.
+            let lagged = if apart > 0 && d.cruising(apart as u32 + 8) {
+                d.lag_shaped(apart)
+            } else {
+                d.cruising(8) && d.lag()
+            };
             if lagged {
                 d.set_remaining(d.remaining() - 1);
             }
@@ -347,6 +353,17 @@ impl Firmware<'_> {
             }
         }
         done
+    }
+
+    /// Steps of motor `m` at its current speed in half the body's yaw
+    /// period ([`Config::yaw_half_period_us`]; 0 if that is 0).
+    fn shaping_apart(&self, m: usize) -> u16 {
+        let counts = self.drives[m].counts_now(self.table()).max(1);
+        let half = self
+            .cfg
+            .yaw_half_period_us
+            .saturating_mul(self.cfg.timer_hz / 1_000_000);
+        (half / counts).min(u16::MAX as u32) as u16
     }
 
     /// On a straight, a side sensor that starts or stops seeing a wall is

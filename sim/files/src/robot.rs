@@ -183,6 +183,10 @@ pub struct FirmwareParams {
     pub fast_continuous_turns: bool,
     /// Fewest steps between two posture corrections.
     pub posture_gap: u16,
+    /// Half the period of the body's yaw ringing on its tyres and motors,
+    /// ms (`mousetwin validate` measures it): posture corrections at speed
+    /// come in two halves this far apart; 0 makes them whole.
+    pub yaw_half_period_ms: f64,
     /// Time kept in hand to start a fast run, s.
     pub reserve_s: f64,
 }
@@ -255,6 +259,7 @@ impl Robot {
             edge_at_wall_end_um: ((side_ahead - wall_mm / 2.0) * 1000.0).round().max(0.0) as u32,
             edge_at_wall_start_um: ((side_ahead + wall_mm / 2.0) * 1000.0).round().max(0.0) as u32,
             posture_gap: f.posture_gap,
+            yaw_half_period_us: (f.yaw_half_period_ms * 1000.0).round() as u32,
             reserve_ms: (f.reserve_s * 1000.0).round() as u32,
             fast_runs,
             time_limit_ms: (time_limit_s * 1000.0).round() as u32,
@@ -454,6 +459,12 @@ impl Robot {
             if !(0.0..=20.0).contains(&v) {
                 return Err((name, format!("a calibration of 0 to 20 mm, got {v}")));
             }
+        }
+        if !(0.0..=1000.0).contains(&f.yaw_half_period_ms) {
+            return Err((
+                "yaw_half_period_ms",
+                format!("0 (unshaped) to 1000 ms, got {}", f.yaw_half_period_ms),
+            ));
         }
         let (straight, lateral) = self.planned_accelerations(f, 180.0);
         let limit = self.grip_margin * self.tyre_mu * G;

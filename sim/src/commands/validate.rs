@@ -121,6 +121,21 @@ fn print_checks(robot: &Robot, v: &Validation, failures: &[String]) {
             l.top_speed_at_margin
         );
     }
+    for (name, r) in &v.ringing {
+        println!(
+            "6. yaw ringing, {name} profile: one wheel a step behind over 8 steps at {} steps/s turns the body {:.2}° (kinematic {:.2}°), overshooting by {:.2}° (shaped, its halves {} steps apart: {:.2}°); it rings with a half period of {:.1} ms (first principles {:.1} ms), damping ratio {:.3} (robot file: yaw_half_period_ms {})",
+            r.steps_s,
+            r.settled_deg,
+            -(robot.step_m() / (robot.track_mm / 1000.0)).to_degrees(),
+            r.overshoot_deg,
+            r.shaped_apart_steps,
+            r.shaped_swing_deg,
+            r.half_period_ms,
+            r.predicted_ms,
+            r.damping_ratio,
+            robot.profiles[name].yaw_half_period_ms
+        );
+    }
     for f in failures {
         println!("FAILED: {f}");
     }

@@ -16,6 +16,13 @@
 //!    at the limit, within 0.05 μ·g.
 //! 4. Lost steps: a step train accelerating beyond the motor's torque loses
 //!    steps; the firmware's own tables lose none.
+//! 5. (Printed only) each profile's motion against the grip margin and the
+//!    pull-out torque.
+//! 6. Yaw ringing: cruising at a profile's fast-run top speed, one wheel
+//!    falls a step behind over 8 steps; the heading rings about its new value at
+//!    a half period within 10 % of first principles,
+//!    `π·√(I / (2·(b/2)²·k))`, `k` the tyre's stiffness in series with the
+//!    motor's (`teeth · pull-out torque / r²` at the rim).
 
 use firmware_core::{AccelTable, Motor};
 use serde::Serialize;
@@ -541,6 +548,126 @@ pub struct Validation {
     pub arcs: Vec<(String, TurnOf, ArcOffset)>,
     /// Each profile's motion against the grip margin and the motor.
     pub limits: Vec<ProfileLimits>,
+    /// Each profile's yaw ringing at its fast-run top speed.
+    pub ringing: Vec<(String, YawRinging)>,
+}
+
+/// How the body rings in yaw after one wheel falls a step behind.
+#[derive(Clone, Debug, Serialize)]
+pub struct YawRinging {
+    /// The cruising speed, steps/s.
+    pub steps_s: u32,
+    /// Half the ringing's period, ms: the median of the first six
+    /// intervals between the heading's crossings of its settled value.
+    pub half_period_ms: f64,
+    /// Half the period from first principles, ms.
+    pub predicted_ms: f64,
+    /// The damping ratio, from the decay of successive swings.
+    pub damping_ratio: f64,
+    /// The first swing past the settled heading, °.
+    pub overshoot_deg: f64,
+    /// The largest swing about the settled heading left by the shaped
+    /// correction once both its halves are made, °.
+    pub shaped_swing_deg: f64,
+    /// Steps between the shaped correction's halves.
+    pub shaped_apart_steps: u32,
+    /// How far the heading moved, settled, °.
+    pub settled_deg: f64,
+}
+
+/// The heading (rad) at each physics step for 1 s after the right wheel,
+/// cruising at a profile's fast-run top speed (reached on its fast-run
+/// acceleration), starts to fall a step behind: its `n`-th pulse from
+/// then on comes `late(n)` eighths of an interval later.
+fn falling_behind(
+    robot: &Robot,
+    f: &FirmwareParams,
+    late: impl Fn(u32) -> u32 + 'static,
+) -> Vec<f64> {
+    let rate = f.fast_top_speed as f64;
+    let beta = f.fast_accel as f64;
+    let kick = rate / beta + 0.3;
+    let left = ramp(beta, rate, 0.0);
+    let mut n = 0;
+    let right = ramp(beta, rate, 0.0).map(move |t| {
+        if t > kick {
+            n += 1;
+        }
+        t + late(n) as f64 / 8.0 / rate
+    });
+    let mut rig = Rig::new(robot, left, Box::new(right));
+    let mut headings = Vec::new();
+    while rig.t < kick + 1.0 {
+        rig.step();
+        if rig.t > kick {
+            headings.push(rig.mouse.world.pose().heading);
+        }
+    }
+    headings
+}
+
+/// The yaw ringing of a profile: cruising at its fast-run top speed, the
+/// right wheel falls a step behind as the firmware's unshaped correction
+/// makes it (8 intervals each 1/8 longer), and as its shaped one does
+/// (4, and 4 more half the robot file's yaw period later).
+pub fn yaw_ringing(robot: &Robot, f: &FirmwareParams) -> YawRinging {
+    let headings = falling_behind(robot, f, |n| n.min(8));
+    let apart = (f.yaw_half_period_ms * f.fast_top_speed as f64 / 1000.0).round() as u32;
+    let shaped = falling_behind(robot, f, move |n| n.min(4) + n.saturating_sub(apart).min(4));
+    let before = headings.first().copied().unwrap_or(0.0);
+    // Settled: the mean of the last 0.4 s, where the ringing has decayed
+    // to a tenth.
+    let settled_of = |h: &[f64]| {
+        let tail = &h[h.len() * 6 / 10..];
+        tail.iter().sum::<f64>() / tail.len() as f64
+    };
+    let settled = settled_of(&headings);
+    let d: Vec<f64> = headings.iter().map(|h| h - settled).collect();
+    let dt = 1.0 / PHYSICS_HZ;
+    // The shaped correction's largest swing once both halves are made.
+    let done = ((apart + 8) as f64 / f.fast_top_speed as f64 / dt).ceil() as usize;
+    let shaped_settled = settled_of(&shaped);
+    let shaped_swing = shaped[done.min(shaped.len())..]
+        .iter()
+        .fold(0.0, |m: f64, h| m.max((h - shaped_settled).abs()));
+    let crossings: Vec<f64> = d
+        .windows(2)
+        .enumerate()
+        .filter(|(_, w)| w[0] * w[1] < 0.0)
+        .map(|(i, w)| (i as f64 + w[0] / (w[0] - w[1])) * dt)
+        .collect();
+    let mut halves: Vec<f64> = crossings.windows(2).map(|w| w[1] - w[0]).take(6).collect();
+    halves.sort_by(f64::total_cmp);
+    let half = halves.get(halves.len() / 2).copied().unwrap_or(f64::NAN);
+    // The largest swing between each pair of crossings.
+    let swings: Vec<f64> = crossings
+        .windows(2)
+        .map(|w| {
+            let (a, b) = ((w[0] / dt) as usize, ((w[1] / dt) as usize).min(d.len()));
+            d[a..b].iter().fold(0.0, |m: f64, x| m.max(x.abs()))
+        })
+        .take(6)
+        .collect();
+    // Per half period the swing shrinks by e^(−ζπ/√(1−ζ²)).
+    let decay = swings.windows(2).map(|w| (w[0] / w[1]).ln()).sum::<f64>()
+        / swings.len().saturating_sub(1).max(1) as f64;
+    let motor = MotorModel::new(&robot.motor);
+    let teeth = std::f64::consts::PI / (2.0 * motor.step_rad());
+    let wheel = robot.wheel_radius_mm / 1000.0;
+    let k_motor = teeth * motor.pull_out(f.fast_top_speed as f64) / (wheel * wheel);
+    let k = 1.0 / (1.0 / robot.tyre_stiffness_n_m + 1.0 / k_motor);
+    let arm = robot.track_mm / 2000.0;
+    let predicted = std::f64::consts::PI * (robot.yaw_inertia_kg_m2 / (2.0 * arm * arm * k)).sqrt();
+    YawRinging {
+        steps_s: f.fast_top_speed,
+        half_period_ms: half * 1000.0,
+        predicted_ms: predicted * 1000.0,
+        damping_ratio: decay / (std::f64::consts::PI.powi(2) + decay * decay).sqrt(),
+        overshoot_deg: swings.first().copied().unwrap_or(0.0).to_degrees(),
+        shaped_swing_deg: shaped_swing.to_degrees(),
+        shaped_apart_steps: apart,
+        settled_deg: (settled - before).to_degrees(),
+    }
 }
 
 /// How much of the robot's limits a profile's motion uses.
@@ -647,6 +774,21 @@ impl Validation {
                 out.push(format!("{}: {} steps lost", s.name, s.lost_steps));
             }
         }
+        for (name, r) in &self.ringing {
+            let off = r.half_period_ms / r.predicted_ms - 1.0;
+            if off.is_nan() || off.abs() > 0.1 {
+                out.push(format!(
+                    "{name} profile: the yaw rings with a half period of {:.1} ms at {} steps/s, not within 10 % of first principles' {:.1} ms",
+                    r.half_period_ms, r.steps_s, r.predicted_ms
+                ));
+            }
+            if r.shaped_swing_deg.is_nan() || r.shaped_swing_deg >= r.overshoot_deg / 4.0 {
+                out.push(format!(
+                    "{name} profile: a shaped correction leaves the yaw swinging {:.2}°, not under a quarter of the unshaped one's {:.2}° (its halves {} steps apart; the twin's half period is {:.1} ms)",
+                    r.shaped_swing_deg, r.overshoot_deg, r.shaped_apart_steps, r.half_period_ms
+                ));
+            }
+        }
         out
     }
 }
@@ -683,6 +825,11 @@ pub fn validate(robot: &Robot) -> Validation {
             .profiles
             .iter()
             .map(|(name, p)| profile_limits(robot, name, p))
+            .collect(),
+        ringing: robot
+            .profiles
+            .iter()
+            .map(|(name, p)| (name.clone(), yaw_ringing(robot, p)))
             .collect(),
     }
 }
