@@ -282,3 +282,38 @@ fn the_main_loop_takes_mcu_time_and_a_slow_one_misses_its_deadlines() {
         travelled(&q)
     );
 }
+
+#[test]
+fn a_fast_runs_sprint_into_the_goal_is_steered_and_ends_clean() {
+    // The last straight of a fast run stops on the goal's front wall and
+    // can be many cells long. Without posture on it, these three classic
+    // mazes' fast runs drifted 2–4° for up to seven cells into a side
+    // wall; the rest of their runs was clean.
+    let Some(dir) = mousetwin_tests::shared_mazes("classic") else {
+        return;
+    };
+    let names = ["alljapan-033-2012-frsh-fin.txt", "supo3.txt", "tricky.txt"];
+    let reports: Vec<(&str, twin::TwinReport)> = std::thread::scope(|s| {
+        let runs: Vec<_> = names
+            .iter()
+            .map(|name| {
+                let path = dir.join(name);
+                s.spawn(move || {
+                    let mut loaded = scene::builtin();
+                    loaded.maze = mazefile::read(&path).expect("a shared maze reads");
+                    (*name, twin::run(&loaded).expect("a solvable maze runs"))
+                })
+            })
+            .collect();
+        runs.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    for (name, r) in reports {
+        assert_eq!(r.failure, None, "{name}");
+        assert_eq!(
+            (r.contacts, r.lost_steps, r.fast_path_followed),
+            (0, 0, Some(true)),
+            "{name}"
+        );
+        assert_eq!(r.runs.last().map(|run| run.kind), Some("fast"), "{name}");
+    }
+}

@@ -5,7 +5,9 @@
 
 use super::Firmware;
 use crate::board::Board;
-use crate::board::{DIAG_CLOSE, FRONT_EDGE, FRONT_NEAR, SENSORS, SIDE_FAR, SIDE_NEAR, SIDE_NONE};
+use crate::board::{
+    DIAG_CLOSE, FRONT_EDGE, FRONT_NEAR, FRONT_WALL, SENSORS, SIDE_FAR, SIDE_NEAR, SIDE_NONE,
+};
 use crate::brain::Walls;
 use crate::motion::motor::Motor;
 use crate::motion::queue::Straight;
@@ -217,13 +219,23 @@ impl Firmware<'_> {
     /// with one side wall that side's sensor alone says "too far". One
     /// motor's timer then skips one step.
     pub(super) fn correct_posture(&mut self) {
-        if !self.both(|s| s.at_speed()) {
+        // A fast run's stop on the front wall is a straight too: its
+        // last, into the goal, may be many cells long (the search's stops
+        // are half a cell, without posture as the thesis drove them).
+        let stop = self.fast_table && self.both(|s| s.is(Straight::Stop));
+        if !stop && !self.both(|s| s.at_speed()) {
             return;
         }
         let [l, dl, f, dr, r] = self.levels;
         // The diagonals see a front wall only once it is near (at the last
-        // part of the cell that it closes).
-        let diagonals = f & FRONT_EDGE == 0;
+        // part of the cell that it closes). A stop reads the front's wall
+        // level, not its edge level: there the diagonals are ignored once
+        // the wall is within 200 mm.
+        let diagonals = if stop {
+            f & FRONT_WALL == 0
+        } else {
+            f & FRONT_EDGE == 0
+        };
         // Too close to a wall, the side sensor sees it near as well: a
         // diagonal that says "close" alone is not believed (a stuck
         // receiver, a glint).
