@@ -355,7 +355,7 @@ mod tests {
         assert!(last.leg_done && next.is_none());
     }
 
-    /// The counts of the next `n` steps of a drive cruising at `count`,
+    /// The counts of the next `N` steps of a drive cruising at `count`,
     /// as multiples of 1/8 of it beyond it.
     fn eighths_late<const N: usize>(d: &mut Drive, table: &AccelTable, count: u32) -> [u32; N] {
         core::array::from_fn(|_| (d.tick(table).1.unwrap() - count) / (count / 8))
@@ -406,7 +406,8 @@ mod tests {
         assert!(d.lag_shaped(10));
         eighths_late::<6>(&mut d, &table, c);
         // Six steps on, a second one starts while the first's second half
-        // is pending: that half comes 4 steps later, on top of nothing.
+        // is pending: its first half runs straight into that one, and its
+        // own second half follows ten steps after it began.
         assert!(d.lag_shaped(10));
         let late = eighths_late::<16>(&mut d, &table, c);
         assert_eq!(late, [1, 1, 1, 1, 1, 1, 1, 1, 0, 0, 1, 1, 1, 1, 0, 0]);

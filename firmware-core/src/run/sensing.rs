@@ -217,7 +217,8 @@ impl Firmware<'_> {
     /// Thesis §4.1: with a front wall ahead the diagonals see it and are
     /// ignored; with both side walls the diagonals say which is too close;
     /// with one side wall that side's sensor alone says "too far". One
-    /// motor's timer then skips one step.
+    /// motor's timer then skips one step (faster than the search, falls a
+    /// step behind gently, in two halves where they fit).
     pub(super) fn correct_posture(&mut self) {
         // A fast run's stop on the front wall is a straight too: its
         // last, into the goal, may be many cells long (the search's stops
@@ -368,7 +369,7 @@ impl Firmware<'_> {
     }
 
     /// Steps of motor `m` at its current speed in half the body's yaw
-    /// period ([`Config::yaw_half_period_us`]; 0 if that is 0).
+    /// period ([`crate::Config::yaw_half_period_us`]; 0 if that is 0).
     fn shaping_apart(&self, m: usize) -> u16 {
         let counts = self.drives[m].counts_now(self.table()).max(1);
         let half = self
