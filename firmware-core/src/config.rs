@@ -76,6 +76,15 @@ pub struct Config {
 }
 
 impl Config {
+    /// Steps in half the body's yaw period ([`Config::yaw_half_period_us`])
+    /// at `counts` timer counts a step; 0 if that is 0.
+    pub fn yaw_half_period_steps(&self, counts: u32) -> u16 {
+        let half = self
+            .yaw_half_period_us
+            .saturating_mul(self.timer_hz / 1_000_000);
+        (half / counts.max(1)).min(u16::MAX as u32) as u16
+    }
+
     /// Inner and outer wheel radii of a continuous 90° turn, µm.
     pub(crate) fn turn_radii(&self) -> (u64, u64) {
         let radius = (self.cell_mm as u64 * 500).saturating_sub(self.turn_straight_um as u64);

@@ -30,8 +30,9 @@ impl Segment {
         self.straight == Some(kind)
     }
 
-    /// A straight at speed, which posture correction and post fixes apply
-    /// to (not the stop on the front wall).
+    /// A straight at speed, which post fixes and the heading measurement
+    /// apply to (not the stop on the front wall); posture correction
+    /// applies to these and, in fast runs, to the stop as well.
     pub fn at_speed(&self) -> bool {
         self.straight.is_some_and(|k| k != Straight::Stop)
     }

@@ -335,10 +335,9 @@ impl Firmware<'_> {
         // dropped smoothly: eight intervals each 1/8 longer, one step fewer,
         // only while cruising (so that the leg still ends on time and both
         // wheels start their next legs together).
-        let fast =
-            self.drives[m].counts_now(self.table()) < self.cfg.timer_hz / self.cfg.search_speed;
-        let done = if fast {
-            let apart = self.shaping_apart(m);
+        let counts = self.drives[m].counts_now(self.table());
+        let done = if counts < self.cfg.timer_hz / self.cfg.search_speed {
+            let apart = self.cfg.yaw_half_period_steps(counts);
             let d = &mut self.drives[m];
             // Shaped where both halves fit before the leg slows down.
             let lagged = if apart > 0 && d.cruising(apart as u32 + 8) {
@@ -366,17 +365,6 @@ impl Firmware<'_> {
             }
         }
         done
-    }
-
-    /// Steps of motor `m` at its current speed in half the body's yaw
-    /// period ([`crate::Config::yaw_half_period_us`]; 0 if that is 0).
-    fn shaping_apart(&self, m: usize) -> u16 {
-        let counts = self.drives[m].counts_now(self.table()).max(1);
-        let half = self
-            .cfg
-            .yaw_half_period_us
-            .saturating_mul(self.cfg.timer_hz / 1_000_000);
-        (half / counts).min(u16::MAX as u32) as u16
     }
 
     /// On a straight, a side sensor that starts or stops seeing a wall is

@@ -90,6 +90,11 @@ impl MotorModel {
     pub fn step_rad(&self) -> f64 {
         self.step_rad
     }
+
+    /// Rotor teeth: electrical radians per mechanical radian.
+    pub fn teeth(&self) -> f64 {
+        self.teeth
+    }
 }
 
 /// The state of one rotor.

@@ -612,7 +612,11 @@ fn falling_behind(
 /// (4, and 4 more half the robot file's yaw period later).
 pub fn yaw_ringing(robot: &Robot, f: &FirmwareParams) -> YawRinging {
     let headings = falling_behind(robot, f, |n| n.min(8));
-    let apart = (f.yaw_half_period_ms * f.fast_top_speed as f64 / 1000.0).round() as u32;
+    // The halves as far apart as the firmware puts them at the top speed.
+    let cfg = robot.firmware_config(f, 180, 12.0, 1, 900.0);
+    let fast = firmware_core::Tables::new(&cfg).fast;
+    let counts = fast.count(fast.index_for(cfg.timer_hz, cfg.fast_top_speed));
+    let apart = cfg.yaw_half_period_steps(counts) as u32;
     let shaped = falling_behind(robot, f, move |n| n.min(4) + n.saturating_sub(apart).min(4));
     let before = headings.first().copied().unwrap_or(0.0);
     // Settled: the mean of the last 0.4 s, where the ringing has decayed
@@ -652,9 +656,8 @@ pub fn yaw_ringing(robot: &Robot, f: &FirmwareParams) -> YawRinging {
     let decay = swings.windows(2).map(|w| (w[0] / w[1]).ln()).sum::<f64>()
         / swings.len().saturating_sub(1).max(1) as f64;
     let motor = MotorModel::new(&robot.motor);
-    let teeth = std::f64::consts::PI / (2.0 * motor.step_rad());
     let wheel = robot.wheel_radius_mm / 1000.0;
-    let k_motor = teeth * motor.pull_out(f.fast_top_speed as f64) / (wheel * wheel);
+    let k_motor = motor.teeth() * motor.pull_out(f.fast_top_speed as f64) / (wheel * wheel);
     let k = 1.0 / (1.0 / robot.tyre_stiffness_n_m + 1.0 / k_motor);
     let arm = robot.track_mm / 2000.0;
     let predicted = std::f64::consts::PI * (robot.yaw_inertia_kg_m2 / (2.0 * arm * arm * k)).sqrt();
