@@ -41,7 +41,7 @@ pub enum Profile {
 /// A run of steps in one direction under one profile.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Leg {
-    /// Steps to issue (a skipped step counts as issued).
+    /// Steps to issue.
     pub steps: u32,
     /// Wheel turning forward.
     pub forward: bool,
@@ -52,7 +52,7 @@ pub struct Leg {
 /// What one timer match did.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) struct Tick {
-    /// The step pulse issued (direction), None for a skipped step.
+    /// The step pulse issued (direction), None without a leg.
     pub pulse: Option<bool>,
     /// Whether this was the leg's last step.
     pub leg_done: bool,
@@ -68,7 +68,6 @@ pub(crate) struct Drive {
     moving: bool,
     leg: Option<Leg>,
     remaining: u32,
-    skip: bool,
     /// Intervals still to be made 1/8 longer.
     stretch: u8,
     /// Steps until each pending second half of a shaped lag begins (0:
@@ -127,18 +126,11 @@ impl Drive {
         }
     }
 
-    /// Skips the next step (posture correction); false if one is pending.
-    pub fn skip_next(&mut self) -> bool {
-        let fresh = !self.skip && self.stretch == 0 && self.leg.is_some();
-        self.skip |= fresh;
-        fresh
-    }
-
     /// Falls a step behind gently: each of the next 8 intervals is 1/8
-    /// longer (at speed, a skipped step would jolt the rotor out of
-    /// step). False if a correction is pending.
+    /// longer (a skipped pulse jolts the rotor, and moves the body less
+    /// than the step it drops). False if a correction is pending.
     pub fn lag(&mut self) -> bool {
-        let fresh = !self.skip && self.stretch == 0 && self.leg.is_some();
+        let fresh = self.stretch == 0 && self.leg.is_some();
         if fresh {
             self.stretch = 8;
         }
@@ -153,7 +145,7 @@ impl Drive {
     /// one is being stretched or none more can be pending.
     pub fn lag_shaped(&mut self, apart: u16) -> bool {
         let free = self.echoes.iter().position(|&e| e == 0);
-        let fresh = !self.skip && self.stretch == 0 && self.leg.is_some();
+        let fresh = self.stretch == 0 && self.leg.is_some();
         let Some(free) = free.filter(|_| fresh) else {
             return false;
         };
@@ -174,9 +166,8 @@ impl Drive {
         }
     }
 
-    /// Drops a pending skip or lag.
+    /// Drops a pending lag.
     pub fn cancel_correction(&mut self) {
-        self.skip = false;
         self.stretch = 0;
         self.echoes = [0; ECHOES];
     }
@@ -203,11 +194,7 @@ impl Drive {
                 None,
             );
         };
-        let pulse = if core::mem::take(&mut self.skip) {
-            None
-        } else {
-            Some(leg.forward)
-        };
+        let pulse = Some(leg.forward);
         self.remaining = self.remaining.saturating_sub(1);
         self.moving = true;
         if self.remaining == 0 {
@@ -333,26 +320,6 @@ mod tests {
             d.tick(&table);
         }
         assert_eq!(d.begin(cruise, &table, 100), table.count(100));
-    }
-
-    #[test]
-    fn a_skipped_step_is_counted_without_a_pulse() {
-        let table = AccelTable::new(50_000_000, 1000);
-        let mut d = Drive::default();
-        d.begin(
-            Leg {
-                steps: 3,
-                forward: false,
-                profile: Profile::Ramp { top: 5, end: 0 },
-            },
-            &table,
-            0,
-        );
-        assert!(d.skip_next());
-        assert_eq!(d.tick(&table).0.pulse, None);
-        assert_eq!(d.tick(&table).0.pulse, Some(false));
-        let (last, next) = d.tick(&table);
-        assert!(last.leg_done && next.is_none());
     }
 
     /// The counts of the next `N` steps of a drive cruising at `count`,

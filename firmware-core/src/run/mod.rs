@@ -94,6 +94,12 @@ pub struct Firmware<'t> {
     previous: [u8; SENSORS],
     /// Each receiver's levels as last read, however long ago.
     read: [u8; SENSORS],
+    /// Each receiver's levels as read the time before.
+    read_before: [u8; SENSORS],
+    /// Each receiver's code as the search's posture reads it: a level
+    /// read in this period or the last, detected in either of its last
+    /// two reads.
+    steady: [u8; SENSORS],
     /// The settings asked for in the period under way, and (as bits) in
     /// the one before.
     asked: [u8; SENSORS],
@@ -140,7 +146,7 @@ pub struct Firmware<'t> {
     episode: sensing::Episode,
     decide_now: bool,
     next_move: Option<Move>,
-    since_skip: u16,
+    since_correction: u16,
     half_steps_owed: u8,
     request: (i8, u8),
     aligned: bool,
@@ -209,6 +215,8 @@ impl<'t> Firmware<'t> {
             levels: [0; SENSORS],
             previous: [0; SENSORS],
             read: [0; SENSORS],
+            read_before: [0; SENSORS],
+            steady: [0; SENSORS],
             asked: [0; SENSORS],
             fired_before: [0; SENSORS],
             periods: 0,
@@ -226,7 +234,7 @@ impl<'t> Firmware<'t> {
             heading_owed: 0,
             decide_now: false,
             next_move: None,
-            since_skip: u16::MAX,
+            since_correction: u16::MAX,
             half_steps_owed: 0,
             request: (0, 0),
             steered: 0,

@@ -23,7 +23,7 @@ impl<'t> Firmware<'t> {
             }
         }
         if motor == Motor::Left {
-            self.since_skip = self.since_skip.saturating_add(1);
+            self.since_correction = self.since_correction.saturating_add(1);
         }
         let remaining = self.drives[m].remaining();
         if let Some(seg) = &mut self.current[m] {

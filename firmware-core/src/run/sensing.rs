@@ -116,12 +116,15 @@ impl Firmware<'_> {
         for i in 0..SENSORS {
             let bit = 1u8 << self.asked[i];
             fired[i] = bit;
+            self.read_before[i] = (self.read_before[i] & !bit) | (self.read[i] & bit);
             if detected[i] {
                 self.read[i] |= bit;
             } else {
                 self.read[i] &= !bit;
             }
-            levels[i] = self.read[i] & (bit | self.fired_before[i]);
+            let fresh = bit | self.fired_before[i];
+            levels[i] = self.read[i] & fresh;
+            self.steady[i] = (self.read[i] | self.read_before[i]) & fresh;
         }
         self.fired_before = fired;
         self.previous = core::mem::replace(&mut self.levels, levels);
@@ -217,8 +220,8 @@ impl Firmware<'_> {
     /// Thesis §4.1: with a front wall ahead the diagonals see it and are
     /// ignored; with both side walls the diagonals say which is too close;
     /// with one side wall that side's sensor alone says "too far". One
-    /// motor's timer then skips one step (faster than the search, falls a
-    /// step behind gently, in two halves where they fit).
+    /// motor then falls a step behind (the thesis skips the step; here it
+    /// is dropped gently, at speed in two halves where they fit).
     pub(super) fn correct_posture(&mut self) {
         // A fast run's stop on the front wall is a straight too: its
         // last, into the goal, may be many cells long (the search's stops
@@ -227,7 +230,16 @@ impl Firmware<'_> {
         if !stop && !self.both(|s| s.at_speed()) {
             return;
         }
-        let [l, dl, f, dr, r] = self.levels;
+        // The search reads its receivers steady: a burst lost hides no
+        // level, where a near level lost would read "too far" and steer
+        // the mouse off its line. A fast run reads them as they come: it
+        // must see "too far" at once (docs/faults.md, "Dropouts in the
+        // search").
+        let [l, dl, f, dr, r] = if self.fast_table {
+            self.levels
+        } else {
+            self.steady
+        };
         // The diagonals see a front wall only once it is near (at the last
         // part of the cell that it closes). A stop reads the front's wall
         // level, not its edge level: there the diagonals are ignored once
@@ -260,7 +272,7 @@ impl Firmware<'_> {
             let in_band = !steer_left && !steer_right && (l != SIDE_NONE || r != SIDE_NONE);
             self.follow_episode(in_band);
         }
-        if self.since_skip < self.cfg.posture_gap {
+        if self.since_correction < self.cfg.posture_gap {
             return;
         }
         // A measured heading first: it is what carries the mouse off centre.
@@ -330,30 +342,27 @@ impl Firmware<'_> {
     fn steer(&mut self, want: i8) -> bool {
         let motor = if want < 0 { Motor::Left } else { Motor::Right };
         let m = motor as usize;
-        // The thesis skips a whole step. Faster than the search speed a
-        // skipped pulse would jolt the rotor out of step, so the step is
-        // dropped smoothly: eight intervals each 1/8 longer, one step fewer,
-        // only while cruising (so that the leg still ends on time and both
-        // wheels start their next legs together).
+        // The thesis skips a whole step. A skipped pulse jolts the rotor
+        // and moves the body less than the step it drops, so the step is
+        // dropped smoothly: eight intervals each 1/8 longer, one step
+        // fewer, only while cruising (so that the leg still ends on time
+        // and both wheels start their next legs together). Faster than the
+        // search speed it is dropped in two halves where both fit.
         let counts = self.drives[m].counts_now(self.table());
-        let done = if counts < self.cfg.timer_hz / self.cfg.search_speed {
-            let apart = self.cfg.yaw_half_period_steps(counts);
-            let d = &mut self.drives[m];
-            // Shaped where both halves fit before the leg slows down.
-            let lagged = if apart > 0 && d.cruising(apart as u32 + 8) {
-                d.lag_shaped(apart)
-            } else {
-                d.cruising(8) && d.lag()
-            };
-            if lagged {
-                d.set_remaining(d.remaining() - 1);
-            }
-            lagged
+        let apart = if counts < self.cfg.timer_hz / self.cfg.search_speed {
+            self.cfg.yaw_half_period_steps(counts)
         } else {
-            self.drives[m].skip_next()
+            0
+        };
+        let d = &mut self.drives[m];
+        let done = if apart > 0 && d.cruising(apart as u32 + 8) {
+            d.lag_shaped(apart)
+        } else {
+            d.cruising(8) && d.lag()
         };
         if done {
-            self.since_skip = 0;
+            d.set_remaining(d.remaining() - 1);
+            self.since_correction = 0;
             // One step fewer shortens the centre's travel by half a step:
             // every second one, both legs get a step more.
             self.half_steps_owed += 1;

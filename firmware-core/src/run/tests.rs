@@ -241,12 +241,11 @@ fn each_period_reads_one_level_of_each_receiver_on_the_firmwares_schedule() {
 
 /// Drives the first straight with the walls at each left-motor step from
 /// the start (two IR periods after each motor's step, four a step as at
-/// search speed) until `done` says so after a step (its last argument:
-/// that step was the right motor's).
+/// search speed) until `done` says so after a step.
 fn drive_first_straight<'t>(
     tables: &'t Tables,
     walls: impl Fn(i64) -> Walls,
-    done: impl Fn(&Firmware, &MockBoard, bool) -> bool,
+    done: impl Fn(&Firmware, &MockBoard) -> bool,
 ) -> (Firmware<'t>, MockBoard) {
     drive_seeing(tables, |step| codes(walls(step)), done)
 }
@@ -256,7 +255,7 @@ fn drive_first_straight<'t>(
 fn drive_seeing<'t>(
     tables: &'t Tables,
     seen: impl Fn(i64) -> [u8; SENSORS],
-    done: impl Fn(&Firmware, &MockBoard, bool) -> bool,
+    done: impl Fn(&Firmware, &MockBoard) -> bool,
 ) -> (Firmware<'t>, MockBoard) {
     drive(corridor_firmware(tables), |_| {}, seen, done)
 }
@@ -267,7 +266,7 @@ fn drive<'t>(
     mut fw: Firmware<'t>,
     set_off: impl FnOnce(&mut Firmware),
     seen: impl Fn(i64) -> [u8; SENSORS],
-    done: impl Fn(&Firmware, &MockBoard, bool) -> bool,
+    done: impl Fn(&Firmware, &MockBoard) -> bool,
 ) -> (Firmware<'t>, MockBoard) {
     let mut hw = MockBoard::new(THESIS.timer_hz);
     fw.start(&mut hw);
@@ -279,9 +278,8 @@ fn drive<'t>(
     set_off(&mut fw);
     fw.poll(&mut hw);
     loop {
-        let right_fires = matches!(hw.due, [Some(l), Some(r)] if r < l);
         assert!(hw.fire_next(&mut fw));
-        if done(&fw, &hw, right_fires) {
+        if done(&fw, &hw) {
             return (fw, hw);
         }
         for _ in 0..2 {
@@ -292,11 +290,21 @@ fn drive<'t>(
     }
 }
 
+/// Whether both motors have made their steps of this interval: the next
+/// of each is at least a tenth of a search-speed step away. The wheels'
+/// step difference is then their heading's, whichever stepped first.
+fn between_steps(hw: &MockBoard) -> bool {
+    let tenth = (THESIS.timer_hz / THESIS.search_speed / 10) as u64;
+    hw.due.iter().flatten().all(|&t| t > hw.now() + tenth)
+}
+
 /// The wheels' step difference once the mouse is 250 steps out on the
-/// first straight with these walls, taken after a right-motor step.
+/// first straight with these walls.
 fn steered_on_first_straight(walls: impl Fn(i64) -> Walls) -> i64 {
     let tables = Tables::new(&THESIS);
-    let (_, hw) = drive_first_straight(&tables, walls, |_, hw, right| right && hw.steps[0] >= 250);
+    let (_, hw) = drive_first_straight(&tables, walls, |_, hw| {
+        between_steps(hw) && hw.steps[0] >= 250
+    });
     hw.steps[0] - hw.steps[1]
 }
 
@@ -360,7 +368,7 @@ fn the_start_key_forgets_a_heading_still_owed() {
         front: false,
         right: step < 60,
     };
-    let (mut fw, mut hw) = drive_first_straight(&tables, walls, |fw, hw, _| {
+    let (mut fw, mut hw) = drive_first_straight(&tables, walls, |fw, hw| {
         fw.heading_owed != 0 || hw.steps[0] >= 100
     });
     assert_ne!(fw.heading_owed, 0, "no heading measured");
@@ -377,7 +385,7 @@ fn a_side_wall_that_ends_while_the_vote_runs_is_the_post_of_a_late_mouse() {
     // On time it ends at the post, 50 steps (39 mm) before the decision's
     // cell edge at step 115, as the vote begins; the decision is at 107.
     let right_side = |walls: &dyn Fn(i64) -> Walls| {
-        let (fw, _) = drive_first_straight(&tables, walls, |fw, hw, _| {
+        let (fw, _) = drive_first_straight(&tables, walls, |fw, hw| {
             fw.brain().maze().side(Cell::new(0, 1), Dir::East) != Side::Unknown || hw.steps[0] > 200
         });
         fw.brain().maze().side(Cell::new(0, 1), Dir::East)
@@ -427,7 +435,7 @@ fn a_late_mouse_is_put_back_on_its_line_by_the_front_wall_after_the_decision_and
             }
             c
         };
-        let (fw, hw) = drive_seeing(&tables, seen, |fw, hw, _| {
+        let (fw, hw) = drive_seeing(&tables, seen, |fw, hw| {
             fw.current[0].is_some_and(|s| s.straight.is_none()) || hw.steps[0] > 400
         });
         assert!(
@@ -467,10 +475,11 @@ fn in_a_fast_run_the_receivers_turn_the_mouse_by_at_most_five_degrees_on_a_strai
     };
     let tables = Tables::new(&cfg);
     // Far from the left wall all the way (the right side open after the
-    // start): each straight steers left, a step in every gap of 12, until
-    // the corrections have turned the mouse by STEER_MOST steps. The
-    // second cell's straight (steps 117 to 344) would take 18; so does
-    // the search's, which has no such limit.
+    // start): each straight steers left, a step in every gap of 12 while
+    // it cruises, until the corrections have turned the mouse by
+    // STEER_MOST steps: the first straight (to step 115) and the second
+    // cell's (to 344) by 16 at step 330. The search, which has no such
+    // limit, takes 17 on the second alone.
     let seen = |step: i64| {
         let right = if step < 10 { SIDE_NEAR } else { SIDE_NONE };
         [SIDE_FAR, 0, 0, 0, right]
@@ -478,27 +487,32 @@ fn in_a_fast_run_the_receivers_turn_the_mouse_by_at_most_five_degrees_on_a_strai
     let steered_by = |fast: bool, step: i64| {
         let fw = corridor_firmware_of(cfg, &tables);
         let set_off = |fw: &mut Firmware| fw.fast_table = fast;
-        let (_, hw) = drive(fw, set_off, seen, |_, hw, right| {
-            right && hw.steps[0] >= step
+        let (_, hw) = drive(fw, set_off, seen, |_, hw| {
+            between_steps(hw) && hw.steps[0] >= step
         });
         hw.steps[1] - hw.steps[0]
     };
-    let second = |fast: bool| steered_by(fast, 330) - steered_by(fast, 117);
-    assert_eq!(second(true), STEER_MOST as i64);
-    assert!(second(false) >= 18, "{}", second(false));
+    assert_eq!(steered_by(true, 330), 2 * STEER_MOST as i64);
+    assert_eq!(steered_by(true, 340), 2 * STEER_MOST as i64);
+    // A lag shows in the steps 8 intervals after it is asked for: the
+    // first straight's last shows by step 125.
+    let second = steered_by(false, 330) - steered_by(false, 125);
+    assert!(second > 2 * STEER_MOST as i64, "{second}");
 }
 
 #[test]
 fn back_on_its_line_the_mouse_turns_back_what_its_corrections_turned_it_by_beyond_their_mean() {
     // Far from the left wall (the right side open after the start) from
     // step 10 to 150, on its line from then on. The corrections (one in
-    // each gap of 12 steps) have turned the mouse by 13 steps at step 150,
-    // and by 7 on average over the steps since they began: it has come
-    // back as far as it went out, so it pointed 7 steps right when it left
-    // its line and points 6 left now. Back on its line it turns back those
-    // 6, where the thesis' rule keeps all 13 and carries it on across.
-    // A wall that ends instead says nothing of the line: the heading is
-    // kept.
+    // each gap of 12 steps while the legs cruise, from step 20) have
+    // turned the mouse by 10 steps at step 150, and by 5 on average over
+    // the steps since they began: it has come back as far as it went out,
+    // so it pointed 5 steps right when it left its line and points 5 left
+    // now. Back on its line it turns back those 5, where the thesis' rule
+    // keeps them and carries it on across. A wall that ends instead says
+    // nothing of the line: the heading is kept, with one correction more
+    // (the search reads its receivers steady, so "too far" outlasts the
+    // wall by two reads of its far level).
     let seen = |back: u8| {
         move |step: i64| {
             let right = if step < 10 { SIDE_NEAR } else { SIDE_NONE };
@@ -512,12 +526,51 @@ fn back_on_its_line_the_mouse_turns_back_what_its_corrections_turned_it_by_beyon
     };
     let tables = Tables::new(&THESIS);
     let steered_at = |back: u8, step: i64| {
-        let (_, hw) = drive_seeing(&tables, seen(back), |_, hw, right| {
-            right && hw.steps[0] >= step
+        let (_, hw) = drive_seeing(&tables, seen(back), |_, hw| {
+            between_steps(hw) && hw.steps[0] >= step
         });
         hw.steps[1] - hw.steps[0]
     };
-    assert_eq!(steered_at(SIDE_NEAR, 150), 13);
-    assert_eq!(steered_at(SIDE_NEAR, 330), 7);
-    assert_eq!(steered_at(SIDE_NONE, 330), 13);
+    assert_eq!(steered_at(SIDE_NEAR, 150), 10);
+    assert_eq!(steered_at(SIDE_NEAR, 330), 5);
+    assert_eq!(steered_at(SIDE_NONE, 330), 11);
+}
+
+#[test]
+fn the_search_is_not_steered_off_its_line_by_near_bursts_lost_in_pairs() {
+    // Centred in a corridor, the left receiver loses two near bursts in a
+    // row (four periods) in every sixteen: read as they come, that is
+    // "too far from the left wall" for four periods, past the debounce.
+    let cfg = Config {
+        fast_accel: THESIS.search_accel,
+        fast_top_speed: THESIS.search_speed,
+        fast_turn_speed: THESIS.search_speed,
+        ..THESIS
+    };
+    let tables = Tables::new(&cfg);
+    let steered = |fast: bool| {
+        let periods = core::cell::Cell::new(0u32);
+        let seen = |_| {
+            let n = periods.get();
+            periods.set(n + 1);
+            let mut c = codes(CORRIDOR);
+            if n % 16 < 4 {
+                c[0] = SIDE_FAR;
+            }
+            c
+        };
+        let set_off = |fw: &mut Firmware| fw.fast_table = fast;
+        let (_, hw) = drive(
+            corridor_firmware_of(cfg, &tables),
+            set_off,
+            seen,
+            |_, hw| between_steps(hw) && hw.steps[0] >= 330,
+        );
+        hw.steps[1] - hw.steps[0]
+    };
+    // A fast run reads them as they come, and is steered left.
+    assert!(steered(true) > 0, "{}", steered(true));
+    // The search reads them steady: a level counts while either of its
+    // last two reads saw it.
+    assert_eq!(steered(false), 0);
 }
