@@ -134,6 +134,22 @@ fn the_yaw_half_period_the_firmware_shapes_corrections_by_is_what_the_twin_rings
 }
 
 #[test]
+fn a_search_correction_costs_the_body_the_half_step_the_firmware_counts() {
+    // Every posture correction shortens the centre's travel by half a
+    // step in the firmware's count. Made as a lag it does so in the twin;
+    // the thesis' skipped pulse jolts the rotor and costs the body a
+    // third less, so the search drifts ahead of its count where no post
+    // puts it right (docs/faults.md).
+    let r = robot();
+    for (name, p) in &r.profiles {
+        let c = physics_checks::correction_cost(&r, p);
+        assert!(c.corrections > 150, "{name}: {c:?}");
+        assert!((c.lag_share - 1.0).abs() < 0.05, "{name}: {c:?}");
+        assert!(c.skip_share < 0.8, "{name}: {c:?}");
+    }
+}
+
+#[test]
 fn the_whole_validation_passes_on_the_default_robot() {
     let r = robot();
     let v = physics_checks::validate(&r);

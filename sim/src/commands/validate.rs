@@ -136,6 +136,12 @@ fn print_checks(robot: &Robot, v: &Validation, failures: &[String]) {
             robot.profiles[name].yaw_half_period_ms
         );
     }
+    for (name, c) in &v.corrections {
+        println!(
+            "7. posture corrections, {name} profile: at {} steps/s, {} on alternate wheels (one every 15 steps) each cost the body {:.2} of the half step the firmware counts as lags ({:.2} as the thesis' skips)",
+            c.steps_s, c.corrections, c.lag_share, c.skip_share
+        );
+    }
     for f in failures {
         println!("FAILED: {f}");
     }

@@ -532,7 +532,7 @@ pub fn arc_offset(robot: &Robot, profile: &FirmwareParams, turn: TurnOf) -> ArcO
     }
 }
 
-/// All four checks' results.
+/// Every check's results.
 #[derive(Clone, Debug, Serialize)]
 pub struct Validation {
     /// Steady circles: table 4.4's and faster.
@@ -550,6 +550,8 @@ pub struct Validation {
     pub limits: Vec<ProfileLimits>,
     /// Each profile's yaw ringing at its fast-run top speed.
     pub ringing: Vec<(String, YawRinging)>,
+    /// What each profile's search corrections cost the body.
+    pub corrections: Vec<(String, CorrectionCost)>,
 }
 
 /// How the body rings in yaw after one wheel falls a step behind.
@@ -673,6 +675,103 @@ pub fn yaw_ringing(robot: &Robot, f: &FirmwareParams) -> YawRinging {
     }
 }
 
+/// A posture correction, as a wheel's pulse train makes it.
+#[derive(Clone, Copy)]
+enum Correction {
+    /// The thesis' skip: one pulse left out, its time slot kept.
+    Skip,
+    /// The firmware's lag: the next 8 intervals each 1/8 longer.
+    Lag,
+}
+
+/// Pulse times of one wheel cruising at `rate` steps/s (reached at
+/// `beta` steps/s²) for `pulses` of its slots, with a correction every
+/// `every` slots from slot `from`.
+fn corrected_train(
+    beta: f64,
+    rate: f64,
+    pulses: usize,
+    from: usize,
+    every: usize,
+    kind: Option<Correction>,
+) -> Vec<f64> {
+    let mut out = Vec::with_capacity(pulses);
+    let (mut late, mut stretch) = (0.0, 0);
+    let interval = 1.0 / rate;
+    for (i, t) in ramp(beta, rate, 0.0).take(pulses).enumerate() {
+        let due = i >= from && (i - from).is_multiple_of(every);
+        match kind {
+            Some(Correction::Skip) if due => continue,
+            Some(Correction::Lag) if due => stretch = 8,
+            _ => {}
+        }
+        if stretch > 0 {
+            stretch -= 1;
+            late += interval / 8.0;
+        }
+        out.push(t + late);
+    }
+    out
+}
+
+/// What a posture correction costs the body at a profile's search speed.
+#[derive(Clone, Debug, Serialize)]
+pub struct CorrectionCost {
+    /// The search speed, steps/s.
+    pub steps_s: u32,
+    /// Corrections made, on alternate wheels, one every 15 steps.
+    pub corrections: usize,
+    /// The body's travel lost to each correction, as a share of the half
+    /// step the firmware counts: made as the firmware's lag.
+    pub lag_share: f64,
+    /// The same made as the thesis' skip.
+    pub skip_share: f64,
+}
+
+/// Cruising on an open floor at a profile's search speed for 15 s, the
+/// wheels in turn fall a step behind every 15 steps, as the firmware's
+/// lag and as the thesis' skip: the body's travel against an uncorrected
+/// run, per correction, over the half step of the centre's travel the
+/// firmware counts for each.
+pub fn correction_cost(robot: &Robot, f: &FirmwareParams) -> CorrectionCost {
+    let rate = f.search_speed as f64;
+    let beta = f.search_accel as f64;
+    let pulses = (15.0 * rate) as usize;
+    let from = (rate * rate / beta) as usize + 20;
+    let every = 15;
+    // Measured in the cruise before the trains end, once the last
+    // correction has settled.
+    let until = (pulses - 2 * every) as f64 / rate;
+    let travel = |kind: Option<Correction>| {
+        let trains =
+            [0, 1].map(|w| corrected_train(beta, rate, pulses, from + w * every, 2 * every, kind));
+        let counted: usize = trains
+            .iter()
+            .map(|t| t.iter().filter(|&&p| p <= until).count())
+            .sum();
+        let [l, r] = trains.map(|t| Box::new(t.into_iter()) as Train);
+        let mut rig = Rig::new(robot, l, r);
+        while rig.t < until - 1e-9 {
+            rig.step();
+        }
+        (rig.mouse.pose().x, counted)
+    };
+    let (none, counted_none) = travel(None);
+    let share = |kind| {
+        let (x, counted) = travel(Some(kind));
+        let corrections = counted_none - counted;
+        let half_steps = corrections as f64 * robot.step_m() / 2.0;
+        ((none - x) / half_steps, corrections)
+    };
+    let (lag_share, corrections) = share(Correction::Lag);
+    CorrectionCost {
+        steps_s: f.search_speed,
+        corrections,
+        lag_share,
+        skip_share: share(Correction::Skip).0,
+    }
+}
+
 /// How much of the robot's limits a profile's motion uses.
 #[derive(Clone, Debug, Serialize)]
 pub struct ProfileLimits {
@@ -792,6 +891,14 @@ impl Validation {
                 ));
             }
         }
+        for (name, c) in &self.corrections {
+            if c.lag_share.is_nan() || (c.lag_share - 1.0).abs() > 0.1 {
+                out.push(format!(
+                    "{name} profile: a posture correction at {} steps/s moves the body {:.2} of the half step the firmware counts, not within 10 %",
+                    c.steps_s, c.lag_share
+                ));
+            }
+        }
         out
     }
 }
@@ -833,6 +940,11 @@ pub fn validate(robot: &Robot) -> Validation {
             .profiles
             .iter()
             .map(|(name, p)| (name.clone(), yaw_ringing(robot, p)))
+            .collect(),
+        corrections: robot
+            .profiles
+            .iter()
+            .map(|(name, p)| (name.clone(), correction_cost(robot, p)))
             .collect(),
     }
 }
