@@ -324,3 +324,27 @@ fn the_shipped_faulty_board_scene_gives_the_same_run_twice() {
     assert_eq!((a.touches, a.failure.as_deref()), (1, None));
     assert!(a.injected.dropouts > 0 && a.injected.glints > 0);
 }
+
+#[test]
+fn one_burst_in_five_lost_on_a_corridor_without_posts_leaves_the_search_clean() {
+    // japan2013ef's search starts up a 13-cell corridor with no post the
+    // side receivers could fix the mouse on. At 20 % dropouts near levels
+    // lost in pairs read "too far" and ask for corrections, and each skip
+    // the thesis makes costs the body less than the half step the
+    // firmware counts: the mouse ended 26 mm ahead of its count and
+    // crashed 17 s in. Read steady and made as lags, they leave it clean.
+    let Some(dir) = mousetwin_tests::shared_mazes("classic") else {
+        return;
+    };
+    let mut loaded = with(
+        Faults {
+            ir_dropout: 0.2,
+            ..Faults::default()
+        },
+        0,
+    );
+    loaded.maze = mousetwin::mazefile::read(&dir.join("japan2013ef.txt")).unwrap();
+    let r = twin::run(&loaded).unwrap();
+    assert!(r.injected.dropouts > 100_000, "{:?}", r.injected);
+    assert_clean(&r);
+}
