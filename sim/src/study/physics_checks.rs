@@ -434,6 +434,10 @@ pub struct ArcOffset {
     pub behind_mm: f64,
     /// Heading short of the kinematic one, degrees.
     pub under_deg: f64,
+    /// How far the heading swings about its mean from 0.05 s after the
+    /// arc to the reading (half the largest minus the smallest), degrees:
+    /// the body ringing in yaw after the arc's end.
+    pub swing_deg: f64,
 }
 
 /// Which run's turn an arc check drives.
@@ -448,7 +452,7 @@ pub enum TurnOf {
 /// A straight cell at the turn's speed, the firmware's uncalibrated right
 /// arc (its radius, outer wheel at speed, inner eased in and out), and
 /// straight on: the body against the pulses' kinematic pose 0.25 s after
-/// the arc.
+/// the arc, and its heading's swing over the last 0.2 s of that.
 pub fn arc_offset(robot: &Robot, profile: &FirmwareParams, turn: TurnOf) -> ArcOffset {
     let cfg = robot.firmware_config(profile, 180, 12.0, 1, 900.0);
     let step = robot.step_m();
@@ -517,8 +521,15 @@ pub fn arc_offset(robot: &Robot, profile: &FirmwareParams, turn: TurnOf) -> ArcO
     }
     let train = |v: Vec<f64>| Box::new(v.into_iter()) as Train;
     let mut rig = Rig::new(robot, train(left), train(right));
+    // After the arc both wheels step together: the kinematic heading
+    // stays `th`.
+    let (mut low, mut high) = (f64::INFINITY, f64::NEG_INFINITY);
     while rig.t < end - 1e-9 {
         rig.step();
+        if rig.t >= end - 0.2 {
+            let off = rig.mouse.world.pose().heading - th;
+            (low, high) = (low.min(off), high.max(off));
+        }
     }
     let p = rig.mouse.world.pose();
     let (s, c) = th.sin_cos();
@@ -529,6 +540,7 @@ pub fn arc_offset(robot: &Robot, profile: &FirmwareParams, turn: TurnOf) -> ArcO
         behind_mm: -(c * dx + s * dy) * 1000.0,
         // A right turn: short means the heading stayed above the target.
         under_deg: (p.heading - th).to_degrees(),
+        swing_deg: ((high - low) / 2.0).to_degrees(),
     }
 }
 
