@@ -101,7 +101,14 @@ fn print_checks(robot: &Robot, v: &Validation, failures: &[String]) {
         };
         println!(
             "turn calibration, {name} profile: a {what} arc ends {:.1} mm outside and {:.1} mm behind its kinematic end, {:.2}° short, the heading swinging ±{:.2}° from 0.05 s after the arc (robot file: {} {}, {} {})",
-            arc.outside_mm, arc.behind_mm, arc.under_deg, arc.swing_deg, inset.0, inset.1, lag.0, lag.1
+            arc.outside_mm,
+            arc.behind_mm,
+            arc.under_deg,
+            arc.swing_deg,
+            inset.0,
+            inset.1,
+            lag.0,
+            lag.1
         );
     }
     for l in &v.limits {
