@@ -17,6 +17,15 @@ const CORRIDOR: Walls = Walls {
     right: true,
 };
 
+/// The thesis robot with its fast-run table at the search's speeds, so
+/// that the mock's four IR periods a step hold in fast runs too.
+const FAST_AT_SEARCH_SPEEDS: Config = Config {
+    fast_accel: THESIS.search_accel,
+    fast_top_speed: THESIS.search_speed,
+    fast_turn_speed: THESIS.search_speed,
+    ..THESIS
+};
+
 /// A full wall vote of `walls` at rest: 64 periods, 32 of each level.
 fn sense(fw: &mut Firmware, hw: &mut MockBoard, walls: Walls) {
     for _ in 0..64 {
@@ -465,14 +474,8 @@ fn a_late_mouse_is_put_back_on_its_line_by_the_front_wall_after_the_decision_and
 
 #[test]
 fn in_a_fast_run_the_receivers_turn_the_mouse_by_at_most_five_degrees_on_a_straight() {
-    // The fast run's table, at the search's speeds (so that the mock's
-    // four IR periods a step hold), from the first straight on.
-    let cfg = Config {
-        fast_accel: THESIS.search_accel,
-        fast_top_speed: THESIS.search_speed,
-        fast_turn_speed: THESIS.search_speed,
-        ..THESIS
-    };
+    // The fast run's table from the first straight on.
+    let cfg = FAST_AT_SEARCH_SPEEDS;
     let tables = Tables::new(&cfg);
     // Far from the left wall all the way (the right side open after the
     // start): each straight steers left, a step in every gap of 12 while
@@ -541,12 +544,7 @@ fn the_search_is_not_steered_off_its_line_by_near_bursts_lost_in_pairs() {
     // Centred in a corridor, the left receiver loses two near bursts in a
     // row (four periods) in every sixteen: read as they come, that is
     // "too far from the left wall" for four periods, past the debounce.
-    let cfg = Config {
-        fast_accel: THESIS.search_accel,
-        fast_top_speed: THESIS.search_speed,
-        fast_turn_speed: THESIS.search_speed,
-        ..THESIS
-    };
+    let cfg = FAST_AT_SEARCH_SPEEDS;
     let tables = Tables::new(&cfg);
     let steered = |fast: bool| {
         let periods = core::cell::Cell::new(0u32);
