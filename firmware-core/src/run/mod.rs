@@ -96,10 +96,6 @@ pub struct Firmware<'t> {
     read: [u8; SENSORS],
     /// Each receiver's levels as read the time before.
     read_before: [u8; SENSORS],
-    /// Each receiver's code as the search's posture reads it: a level
-    /// read in this period or the last, detected in either of its last
-    /// two reads.
-    steady: [u8; SENSORS],
     /// The settings asked for in the period under way, and (as bits) in
     /// the one before.
     asked: [u8; SENSORS],
@@ -216,7 +212,6 @@ impl<'t> Firmware<'t> {
             previous: [0; SENSORS],
             read: [0; SENSORS],
             read_before: [0; SENSORS],
-            steady: [0; SENSORS],
             asked: [0; SENSORS],
             fired_before: [0; SENSORS],
             periods: 0,

@@ -112,6 +112,10 @@ impl Firmware<'_> {
     /// Ends by asking for the next period's settings.
     pub fn on_sensors<B: Board>(&mut self, detected: [bool; SENSORS], hw: &mut B) {
         let mut levels = [0u8; SENSORS];
+        // The codes as the search's posture reads them: a level read in
+        // this period or the last, detected in either of its last two
+        // reads.
+        let mut steady = [0u8; SENSORS];
         let mut fired = [0u8; SENSORS];
         for i in 0..SENSORS {
             let bit = 1u8 << self.asked[i];
@@ -124,7 +128,7 @@ impl Firmware<'_> {
             }
             let fresh = bit | self.fired_before[i];
             levels[i] = self.read[i] & fresh;
-            self.steady[i] = (self.read[i] | self.read_before[i]) & fresh;
+            steady[i] = (self.read[i] | self.read_before[i]) & fresh;
         }
         self.fired_before = fired;
         self.previous = core::mem::replace(&mut self.levels, levels);
@@ -144,7 +148,7 @@ impl Firmware<'_> {
         self.align_on_wall_edges();
         self.restart_on_wall_end(fired);
         self.confirm_pending();
-        self.correct_posture();
+        self.correct_posture(steady);
         self.periods = self.periods.wrapping_add(1);
         self.asked = self.schedule();
         hw.ir_settings(self.asked);
@@ -221,8 +225,9 @@ impl Firmware<'_> {
     /// ignored; with both side walls the diagonals say which is too close;
     /// with one side wall that side's sensor alone says "too far". One
     /// motor then falls a step behind (the thesis skips the step; here it
-    /// is dropped gently, at speed in two halves where they fit).
-    pub(super) fn correct_posture(&mut self) {
+    /// is dropped gently, at speed in two halves where they fit). The
+    /// search reads the `steady` codes, a fast run the codes as read.
+    pub(super) fn correct_posture(&mut self, steady: [u8; SENSORS]) {
         // A fast run's stop on the front wall is a straight too: its
         // last, into the goal, may be many cells long (the search's stops
         // are half a cell, without posture as the thesis drove them).
@@ -235,11 +240,7 @@ impl Firmware<'_> {
         // the mouse off its line. A fast run reads them as they come: it
         // must see "too far" at once (docs/faults.md, "Dropouts in the
         // search").
-        let [l, dl, f, dr, r] = if self.fast_table {
-            self.levels
-        } else {
-            self.steady
-        };
+        let [l, dl, f, dr, r] = if self.fast_table { self.levels } else { steady };
         // The diagonals see a front wall only once it is near (at the last
         // part of the cell that it closes). A stop reads the front's wall
         // level, not its edge level: there the diagonals are ignored once

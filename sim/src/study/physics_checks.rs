@@ -698,12 +698,12 @@ enum Correction {
 
 /// Pulse times of one wheel cruising at `rate` steps/s (reached at
 /// `beta` steps/s²) for `pulses` of its slots, with a correction every
-/// `every` slots from slot `from`.
+/// `every` slots in the slots `corrected`.
 fn corrected_train(
     beta: f64,
     rate: f64,
     pulses: usize,
-    from: usize,
+    corrected: std::ops::Range<usize>,
     every: usize,
     kind: Option<Correction>,
 ) -> Vec<f64> {
@@ -711,7 +711,7 @@ fn corrected_train(
     let (mut late, mut stretch) = (0.0, 0);
     let interval = 1.0 / rate;
     for (i, t) in ramp(beta, rate, 0.0).take(pulses).enumerate() {
-        let due = i >= from && (i - from).is_multiple_of(every);
+        let due = corrected.contains(&i) && (i - corrected.start).is_multiple_of(every);
         match kind {
             Some(Correction::Skip) if due => continue,
             Some(Correction::Lag) if due => stretch = 8,
@@ -751,12 +751,13 @@ pub fn correction_cost(robot: &Robot, f: &FirmwareParams) -> CorrectionCost {
     let pulses = (15.0 * rate) as usize;
     let from = (rate * rate / beta) as usize + 20;
     let every = 15;
-    // Measured in the cruise before the trains end, once the last
-    // correction has settled.
-    let until = (pulses - 2 * every) as f64 / rate;
+    // Measured in the cruise before the trains end, about a second after
+    // the last correction.
+    let last = pulses - (2.0 * rate) as usize;
+    let until = (last as f64 + rate) / rate;
     let travel = |kind: Option<Correction>| {
-        let trains =
-            [0, 1].map(|w| corrected_train(beta, rate, pulses, from + w * every, 2 * every, kind));
+        let trains = [0, 1]
+            .map(|w| corrected_train(beta, rate, pulses, from + w * every..last, 2 * every, kind));
         let counted: usize = trains
             .iter()
             .map(|t| t.iter().filter(|&&p| p <= until).count())
