@@ -125,12 +125,42 @@ fn the_yaw_half_period_the_firmware_shapes_corrections_by_is_what_the_twin_rings
             "{name}: {} ms against {ring:?}",
             p.yaw_half_period_ms
         );
-        // Lightly damped: an unshaped correction swings the body past its
-        // new heading by most of the step; the shaped one hardly at all.
-        assert!(ring.damping_ratio < 0.15, "{name}: {ring:?}");
+        // Lightly damped, by the tyres as first principles say (the
+        // explicit rotor step of session 12 gave 0.066 against 0.158): an
+        // unshaped correction swings the body past its new heading by
+        // most of the step; the shaped one hardly at all.
+        assert!(
+            (ring.damping_ratio / ring.predicted_damping - 1.0).abs() < 0.15,
+            "{name}: {ring:?}"
+        );
         assert!(ring.overshoot_deg > 0.4, "{name}: {ring:?}");
         assert!(ring.shaped_swing_deg < 0.1, "{name}: {ring:?}");
     }
+}
+
+#[test]
+fn the_yaw_mode_rings_the_same_with_rotor_sub_steps_eight_times_finer() {
+    // The rotor is 50 times lighter at the rim than the body, and the
+    // motor's and the tyre's damping act on it within a sub-step: stepped
+    // explicitly, the yaw mode's damping ratio was 0.066 in 0.1 ms
+    // sub-steps and 0.14 in 0.025 ms ones. Solved implicitly, the twin's
+    // sub-step gives what a finer one gives.
+    let r = robot();
+    let p = &r.profiles["fast"];
+    let coarse = physics_checks::yaw_ringing(&r, p);
+    let fine = physics_checks::yaw_ringing_at(&r, p, mousetwin::physics::mouse::ROTOR_DT / 8.0);
+    assert!(
+        (coarse.damping_ratio / fine.damping_ratio - 1.0).abs() < 0.05,
+        "{coarse:?} against {fine:?}"
+    );
+    assert!(
+        (coarse.half_period_ms / fine.half_period_ms - 1.0).abs() < 0.01,
+        "{coarse:?} against {fine:?}"
+    );
+    assert!(
+        (coarse.overshoot_deg - fine.overshoot_deg).abs() < 0.03,
+        "{coarse:?} against {fine:?}"
+    );
 }
 
 #[test]

@@ -93,7 +93,7 @@ fn an_impossible_robot_value_is_named_with_what_was_expected() {
             "com_height_mm",
         ),
         (
-            "fast_turn_inset_mm: -0.7",
+            "fast_turn_inset_mm: -0.8",
             "fast_turn_inset_mm: 40.0",
             "fast_turn_inset_mm",
         ),

@@ -4,6 +4,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::Result;
+use mousetwin::physics::mouse::ROTOR_DT;
 use mousetwin::robot::Robot;
 use mousetwin::scene;
 use mousetwin::study::physics_checks::{self, TurnOf, Validation};
@@ -130,7 +131,7 @@ fn print_checks(robot: &Robot, v: &Validation, failures: &[String]) {
     }
     for (name, r) in &v.ringing {
         println!(
-            "6. yaw ringing, {name} profile: one wheel a step behind over 8 steps at {} steps/s turns the body {:.2}° (kinematic {:.2}°), overshooting by {:.2}° (shaped, its halves {} steps apart: {:.2}°); it rings with a half period of {:.1} ms (first principles {:.1} ms), damping ratio {:.3} (robot file: yaw_half_period_ms {})",
+            "6. yaw ringing, {name} profile: one wheel a step behind over 8 steps at {} steps/s turns the body {:.2}° (kinematic {:.2}°), overshooting by {:.2}° (shaped, its halves {} steps apart: {:.2}°); it rings with a half period of {:.1} ms (first principles {:.1} ms), damping ratio {:.3} (first principles {:.3}) (robot file: yaw_half_period_ms {})",
             r.steps_s,
             r.settled_deg,
             -(robot.step_m() / (robot.track_mm / 1000.0)).to_degrees(),
@@ -140,6 +141,7 @@ fn print_checks(robot: &Robot, v: &Validation, failures: &[String]) {
             r.half_period_ms,
             r.predicted_ms,
             r.damping_ratio,
+            r.predicted_damping,
             robot.profiles[name].yaw_half_period_ms
         );
     }
@@ -147,6 +149,19 @@ fn print_checks(robot: &Robot, v: &Validation, failures: &[String]) {
         println!(
             "7. posture corrections, {name} profile: at {} steps/s, {} on alternate wheels (one every 15 steps) each cost the body {:.2} of the half step the firmware counts as lags ({:.2} as the thesis' skips)",
             c.steps_s, c.corrections, c.lag_share, c.skip_share
+        );
+    }
+    for ((name, r), (_, fine)) in v.ringing.iter().zip(&v.ringing_fine) {
+        println!(
+            "8. sub-steps, {name} profile: check 6 with the rotors and tyres in {:.3} ms sub-steps gives damping ratio {:.3}, half period {:.1} ms, overshoot {:.2}°; in {:.3} ms ones {:.3}, {:.1} ms, {:.2}°",
+            ROTOR_DT * 1e3,
+            r.damping_ratio,
+            r.half_period_ms,
+            r.overshoot_deg,
+            ROTOR_DT / 8.0 * 1e3,
+            fine.damping_ratio,
+            fine.half_period_ms,
+            fine.overshoot_deg
         );
     }
     for f in failures {

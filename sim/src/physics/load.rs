@@ -35,8 +35,10 @@ pub struct Support {
     com_ahead: f64,
     com_height: f64,
     track: f64,
-    /// Each skid's distance ahead of the axle, m (up to two).
-    skids: Vec<f64>,
+    /// The skid that carries a nose-down moment and the one that carries
+    /// a nose-up moment: index in the robot file and distance ahead of
+    /// the axle, m (the farthest of each sign, of the first two).
+    tips: [Option<(usize, f64)>; 2],
 }
 
 impl Support {
@@ -47,12 +49,7 @@ impl Support {
             com_ahead: robot.com_ahead_mm / 1000.0,
             com_height: robot.com_height_mm / 1000.0,
             track: robot.track_mm / 1000.0,
-            skids: robot
-                .skids_mm
-                .iter()
-                .take(2)
-                .map(|s| s.0 / 1000.0)
-                .collect(),
+            tips: tips(robot.skids_mm.iter().take(2).map(|s| s.0 / 1000.0)),
         }
     }
 
@@ -63,13 +60,12 @@ impl Support {
         let moment = self.mass * (G * self.com_ahead - forward * self.com_height);
         let mut skids = [0.0; 2];
         // The skid on the side the moment tips the mouse to.
-        let skid = self
-            .skids
-            .iter()
-            .enumerate()
-            .filter(|&(_, &x)| x != 0.0 && x.signum() == moment.signum())
-            .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()));
-        if let Some((k, &x)) = skid {
+        let skid = if moment.is_sign_positive() {
+            self.tips[0]
+        } else {
+            self.tips[1]
+        };
+        if let Some((k, x)) = skid {
             skids[k] = (moment / x).clamp(0.0, weight);
         }
         let on_wheels = weight - skids[0] - skids[1];
@@ -82,6 +78,19 @@ impl Support {
     }
 }
 
+/// Of skids `ahead` of the axle (m), the farthest ahead and the farthest
+/// behind, with their indices.
+fn tips(ahead: impl Iterator<Item = f64> + Clone) -> [Option<(usize, f64)>; 2] {
+    let farthest = |sign: f64| {
+        ahead
+            .clone()
+            .enumerate()
+            .filter(|&(_, x)| x != 0.0 && x.signum() == sign)
+            .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+    };
+    [farthest(1.0), farthest(-1.0)]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -92,7 +101,7 @@ mod tests {
             com_ahead: 0.002,
             com_height: 0.022,
             track: 0.072,
-            skids: vec![0.045, -0.040],
+            tips: tips([0.045, -0.040].into_iter()),
         }
     }
 

@@ -18,8 +18,11 @@ use crate::physics::tyre::{self, Brush, Contact, Motion};
 use crate::physics::world::{Pose, World};
 use crate::robot::Robot;
 
-/// Rotor sub-step, s: a tenth of the rotor's fastest natural period.
-const ROTOR_DT: f64 = 1e-4;
+/// Rotor and tyre sub-step, s. The rotor's speed is solved implicitly
+/// in each ([`tyre::wheel`]), so the results do not depend on it: every
+/// figure of `mousetwin validate` is the same at an eighth of it (its
+/// check 8). Pulses land on their ticks whatever the sub-step.
+pub const ROTOR_DT: f64 = 2e-4;
 
 /// What one physics step measured.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -57,6 +60,8 @@ pub struct Mouse {
     accel: (f64, f64),
     loads: Loads,
     dt: f64,
+    /// The rotor and tyre sub-step, s.
+    rotor_dt: f64,
     time: f64,
     wheels: [Contact; 2],
     skid_points: [Contact; 2],
@@ -97,6 +102,7 @@ impl Mouse {
             accel: (0.0, 0.0),
             loads: Loads::default(),
             dt,
+            rotor_dt: ROTOR_DT,
             time: 0.0,
             wheels: [EMPTY; 2],
             skid_points: [EMPTY; 2],
@@ -134,6 +140,12 @@ impl Mouse {
             rim_m_s: r.speed * self.wheel_r,
             slip_m_s: 0.0,
         })
+    }
+
+    /// Sets the rotor and tyre sub-step, s ([`ROTOR_DT`] unless set): a
+    /// finer one shows that the results have converged.
+    pub fn set_rotor_dt(&mut self, h: f64) {
+        self.rotor_dt = h;
     }
 
     /// Sets the fraction of the tyres' μ the floor gives, from the next
@@ -193,13 +205,16 @@ impl Mouse {
     /// acceleration leaves on them; friction impulses reset.
     fn place_contacts(&mut self) {
         let pose = self.pose;
-        let com = pose.apply((self.world.com_ahead(), 0.0));
         let (s, c) = pose.heading.sin_cos();
-        let roll = Vector2::new(c, s);
+        // A body-frame point in the world frame (one sine and cosine for
+        // all of them), and its offset from the centre of mass.
+        let apply = |(bx, by): (f64, f64)| (pose.x + c * bx - s * by, pose.y + s * bx + c * by);
+        let com = apply((self.world.com_ahead(), 0.0));
         let offset = |b: (f64, f64)| {
-            let (wx, wy) = pose.apply(b);
+            let (wx, wy) = apply(b);
             Vector2::new(wx - com.0, wy - com.1)
         };
+        let roll = Vector2::new(c, s);
         self.loads = self.support.loads(self.accel.0, self.accel.1);
         let wheel = |side: f64, load: f64| Contact {
             offset: offset((0.0, side * self.half_track)),
@@ -226,44 +241,46 @@ impl Mouse {
     /// on the body, up to time `t` (s).
     pub fn advance_rotors(&mut self, t: f64) {
         let r = self.wheel_r;
-        let r_over_j = r / self.motor.inertia();
-        while self.time < t - 1e-12 {
-            let h = (t - self.time).min(ROTOR_DT);
-            let body = self.motion;
-            for w in 0..2 {
+        let inertia = self.motor.inertia();
+        let (inv_mass, inv_inertia) = (self.inv_mass, self.inv_inertia);
+        // The loop works on locals, written back once at the end.
+        let mut motion = self.motion;
+        let mut time = self.time;
+        let (wheels, skids) = (self.wheels, self.skid_points);
+        while time < t - 1e-12 {
+            let h = (t - time).min(self.rotor_dt);
+            let body = motion;
+            for (w, c) in wheels.iter().enumerate() {
                 let rotor = &mut self.rotors[w];
-                rotor.accelerate(&self.motor, self.time, h);
-                let c = &self.wheels[w];
-                let f = tyre::tyre(c, &mut self.brushes[w], &body, rotor.speed * r, h);
-                // The floor's push on the body is the rim's drag.
-                rotor.speed -= r_over_j * c.roll.dot(&f.force) * h;
+                let wheel = tyre::Rim {
+                    radius: r,
+                    inertia,
+                    speed: rotor.speed,
+                    drive: rotor.drive(&self.motor, time),
+                };
+                let (speed, f) = tyre::wheel(c, &mut self.brushes[w], &body, wheel, h);
+                rotor.speed = speed;
                 rotor.turn(&self.motor, h);
-                tyre::push(
-                    c,
-                    &mut self.motion,
-                    f.force,
-                    h,
-                    self.inv_mass,
-                    self.inv_inertia,
-                );
+                tyre::push(c, &mut motion, f.force, h, inv_mass, inv_inertia);
                 self.impulse[w] += f.force * h;
                 if f.sliding {
                     self.slip[w] = self.slip[w].max(f.slip);
                     self.slid[w] += f.slip * h;
                 }
             }
-            for k in 0..2 {
-                let c = &self.skid_points[k];
+            for (k, c) in skids.iter().enumerate() {
                 if c.limit == 0.0 {
                     // Lifted: the body rests on the other skid.
                     continue;
                 }
                 let f = tyre::skid(c, &body);
-                tyre::push(c, &mut self.motion, f, h, self.inv_mass, self.inv_inertia);
+                tyre::push(c, &mut motion, f, h, inv_mass, inv_inertia);
                 self.impulse[2 + k] += f * h;
             }
-            self.time += h;
+            time += h;
         }
+        self.motion = motion;
+        self.time = time;
     }
 
     /// One rapier step of `dt` with the friction impulses of the step; the

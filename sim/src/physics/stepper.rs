@@ -19,7 +19,6 @@ pub struct MotorModel {
     steps_per_rad: f64,
     teeth: f64,
     inertia: f64,
-    inv_inertia: f64,
     damping: f64,
     /// The pull-out curve as segments: (upper speed, torque at the lower
     /// speed, slope), steps/s and N·m.
@@ -35,7 +34,6 @@ impl MotorModel {
             steps_per_rad: 1.0 / step_rad,
             teeth: PI / (2.0 * step_rad),
             inertia: m.rotor_inertia_kg_m2,
-            inv_inertia: 1.0 / m.rotor_inertia_kg_m2,
             damping: m.damping_mn_m_s / 1000.0,
             pull_out: m
                 .pull_out
@@ -63,6 +61,7 @@ impl MotorModel {
     /// [`MotorModel::pull_out`], its segment searched from `hint` (the
     /// segment of the last call, updated): a rotor's speed moves little
     /// between sub-steps.
+    #[inline]
     fn pull_out_near(&self, steps_s: f64, hint: &mut usize) -> f64 {
         let s = steps_s.abs();
         let segs = &self.pull_out;
@@ -148,6 +147,7 @@ impl Rotor {
 
     /// The field's mean speed, rad/s: one step per last pulse interval
     /// while pulses keep coming, zero once the next one is overdue.
+    #[inline]
     fn field_speed(&self, m: &MotorModel, t_s: f64) -> f64 {
         match self.last_pulse_s {
             Some(last) if self.interval_s > 0.0 && t_s - last <= self.interval_s => {
@@ -163,21 +163,25 @@ impl Rotor {
         self.field_speed(m, t_s) * m.steps_per_rad
     }
 
-    /// Motor torque on the rotor now, N·m.
-    pub fn torque(&mut self, m: &MotorModel, t_s: f64) -> f64 {
+    /// The motor's torque on the rotor now, as `drive − damping·ω` at a
+    /// rotor speed ω: `(drive, damping)` in N·m and N·m·s/rad. The drive is
+    /// the field's pull at the rotor's angle plus the back-EMF damping's
+    /// pull toward the field's speed; split so that a sub-step can take the
+    /// damping at the speed it ends with (see [`crate::physics::tyre::wheel`]).
+    #[inline]
+    pub fn drive(&mut self, m: &MotorModel, t_s: f64) -> (f64, f64) {
         let steps_s = self.speed * m.steps_per_rad;
         let e = m.teeth * (self.commanded as f64 * m.step_rad - self.angle);
         let pull_out = m.pull_out_near(steps_s, &mut self.segment);
-        pull_out * e.sin() - m.damping * (self.speed - self.field_speed(m, t_s))
-    }
-
-    /// The motor's torque acting over `dt` from `t_s`: changes the speed.
-    pub fn accelerate(&mut self, m: &MotorModel, t_s: f64, dt: f64) {
-        self.speed += self.torque(m, t_s) * dt * m.inv_inertia;
+        (
+            pull_out * e.sin() + m.damping * self.field_speed(m, t_s),
+            m.damping,
+        )
     }
 
     /// The speed acting over `dt`: turns the rotor. A slipped electrical
     /// cycle counts as four lost steps.
+    #[inline]
     pub fn turn(&mut self, m: &MotorModel, dt: f64) {
         self.angle += self.speed * dt;
         let e = m.teeth * (self.commanded as f64 * m.step_rad - self.angle);
@@ -193,10 +197,13 @@ impl Rotor {
         }
     }
 
-    /// Both halves of one semi-implicit Euler step, with no load.
+    /// One sub-step with no load: the speed from the drive, its damping
+    /// taken at the new speed, then the turn.
     #[cfg(test)]
     fn advance(&mut self, m: &MotorModel, t_s: f64, dt: f64) {
-        self.accelerate(m, t_s, dt);
+        let (drive, damping) = self.drive(m, t_s);
+        let a = dt / m.inertia;
+        self.speed = (self.speed + a * drive) / (1.0 + a * damping);
         self.turn(m, dt);
     }
 }

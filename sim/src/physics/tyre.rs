@@ -59,40 +59,95 @@ pub struct Force {
     pub sliding: bool,
 }
 
+#[inline]
 fn perp(r: Vector2<f64>) -> Vector2<f64> {
     Vector2::new(-r.y, r.x)
 }
 
+#[inline]
 fn ground_velocity(c: &Contact, body: &Motion) -> Vector2<f64> {
     body.velocity + perp(c.offset) * body.yaw_rate
 }
 
-/// The force of a tyre whose rim moves at `rim` m/s along its rolling
-/// direction, over `h` seconds; updates the brush's deflection.
-pub fn tyre(c: &Contact, brush: &mut Brush, body: &Motion, rim: f64, h: f64) -> Force {
+/// A wheel's rim: its rotor as the tyre sees it over one sub-step.
+#[derive(Clone, Copy, Debug)]
+pub struct Rim {
+    /// Wheel radius, m.
+    pub radius: f64,
+    /// Rotor plus wheel inertia, kg·m².
+    pub inertia: f64,
+    /// Rotor speed at the sub-step's start, rad/s.
+    pub speed: f64,
+    /// The motor's torque as `drive − damping·ω`: (N·m, N·m·s/rad).
+    pub drive: (f64, f64),
+}
+
+/// One sub-step of `h` seconds of a wheel: the rotor driven by its motor
+/// and held back by its tyre, the brush's deflection updated. Gives the
+/// rotor's speed at the step's end (rad/s) and the tyre's force.
+///
+/// At the rim the rotor weighs `J/r²` = 8 g against the body's 400 g, and
+/// the motor's back-EMF damping and the brush's damping act on it at
+/// 2 000 and 575 per second: stepped explicitly (each force from the
+/// speed the sub-step starts with) these lag by a sub-step and pump the
+/// body's yaw mode, whose damping ratio then falls with the sub-step
+/// (docs/physics.md, "Sub-steps"). So the rotor's speed is solved
+/// implicitly: the damping and the brush's force along the rim are taken
+/// at the speed the sub-step ends with (backward Euler in the speed; the
+/// angle follows with that speed). A sliding patch pushes with its
+/// friction limit, in the direction the sticking solution's force had.
+#[inline]
+pub fn wheel(c: &Contact, brush: &mut Brush, body: &Motion, rotor: Rim, h: f64) -> (f64, Force) {
     let across = perp(c.roll);
-    let world_slip = c.roll * rim - ground_velocity(c, body);
-    let slip = Vector2::new(world_slip.dot(&c.roll), world_slip.dot(&across));
+    let ground = ground_velocity(c, body);
+    let (along, side) = (ground.dot(&c.roll), ground.dot(&across));
+    let (k, d, r) = (brush.stiffness, brush.damping, rotor.radius);
+    let (drive, damping) = rotor.drive;
+    let a = h / rotor.inertia;
+    // Sticking: the rim's slip s = r·ω' − along moves the brush by s·h
+    // and pushes back with k·(deflection + s·h) + d·s.
+    let kd = k * h + d;
+    let stick = (rotor.speed + a * (drive - r * (k * brush.deflection.x - kd * along)))
+        / (1.0 + a * (damping + r * r * kd));
+    let slip = Vector2::new(r * stick - along, -side);
+    let deflection = brush.deflection + slip * h;
+    let f = deflection * k + slip * d;
+    if f.norm_squared() <= c.limit * c.limit {
+        brush.deflection = deflection;
+        let force = c.roll * f.x + across * f.y;
+        return (
+            stick,
+            Force {
+                force,
+                slip: 0.0,
+                sliding: false,
+            },
+        );
+    }
+    // Sliding: the limit pushes on the rim; the rotor follows the drive.
+    let f = f * (c.limit / f.norm());
+    let speed = (rotor.speed + a * (drive - r * f.x)) / (1.0 + a * damping);
+    let slip = Vector2::new(r * speed - along, -side);
     brush.deflection += slip * h;
-    let mut f = brush.deflection * brush.stiffness + slip * brush.damping;
-    let sliding = f.norm_squared() > c.limit * c.limit;
-    if sliding {
-        f *= c.limit / f.norm();
-        // Sliding: the bristles' spring force cannot exceed the limit
-        // either; what the slip adds beyond it is slid, not stored.
-        let spring = brush.deflection.norm() * brush.stiffness;
-        if spring > c.limit {
-            brush.deflection *= c.limit / spring;
-        }
+    // The bristles' spring force cannot exceed the limit either; what the
+    // slip adds beyond it is slid, not stored.
+    let spring = brush.deflection.norm() * k;
+    if spring > c.limit {
+        brush.deflection *= c.limit / spring;
     }
-    Force {
-        force: c.roll * f.x + across * f.y,
-        slip: if sliding { slip.norm() } else { 0.0 },
-        sliding,
-    }
+    let force = c.roll * f.x + across * f.y;
+    (
+        speed,
+        Force {
+            force,
+            slip: slip.norm(),
+            sliding: true,
+        },
+    )
 }
 
 /// The force of a skid sliding on the floor.
+#[inline]
 pub fn skid(c: &Contact, body: &Motion) -> Vector2<f64> {
     let v = ground_velocity(c, body);
     let speed = v.norm();
@@ -103,6 +158,7 @@ pub fn skid(c: &Contact, body: &Motion) -> Vector2<f64> {
 }
 
 /// Applies a force at a contact to the body's motion over `h` seconds.
+#[inline]
 pub fn push(
     c: &Contact,
     body: &mut Motion,
@@ -145,7 +201,14 @@ mod tests {
         // 0.1 m/s of slip: the force grows by 3600·0.1·h per step.
         let mut f = Force::default();
         for i in 0..100 {
-            f = tyre(&c, &mut b, &rest(), 0.1, 1e-4);
+            // A rotor too heavy for the tyre to slow: the rim keeps 0.1 m/s.
+            let rotor = Rim {
+                radius: 1.0,
+                inertia: f64::INFINITY,
+                speed: 0.1,
+                drive: (0.0, 0.0),
+            };
+            f = wheel(&c, &mut b, &rest(), rotor, 1e-4).1;
             let expected = 3600.0 * 0.1 * 1e-4 * (i + 1) as f64;
             if expected < 1.3 {
                 assert!(!f.sliding && (f.force.x - expected).abs() < 1e-9);

@@ -27,7 +27,7 @@
 use firmware_core::{AccelTable, Motor};
 use serde::Serialize;
 
-use crate::physics::mouse::{Mouse, StepSample};
+use crate::physics::mouse::{Mouse, ROTOR_DT, StepSample};
 use crate::physics::stepper::MotorModel;
 use crate::physics::world::Pose;
 use crate::robot::{FirmwareParams, G, Robot};
@@ -562,6 +562,9 @@ pub struct Validation {
     pub limits: Vec<ProfileLimits>,
     /// Each profile's yaw ringing at its fast-run top speed.
     pub ringing: Vec<(String, YawRinging)>,
+    /// The same with the rotors and tyres in sub-steps of an eighth of
+    /// the twin's: the figures have converged if they agree.
+    pub ringing_fine: Vec<(String, YawRinging)>,
     /// What each profile's search corrections cost the body.
     pub corrections: Vec<(String, CorrectionCost)>,
 }
@@ -578,6 +581,9 @@ pub struct YawRinging {
     pub predicted_ms: f64,
     /// The damping ratio, from the decay of successive swings.
     pub damping_ratio: f64,
+    /// The damping ratio from first principles: the tyres' damping
+    /// against the same stiffness.
+    pub predicted_damping: f64,
     /// The first swing past the settled heading, °.
     pub overshoot_deg: f64,
     /// The largest swing about the settled heading left by the shaped
@@ -597,6 +603,7 @@ fn falling_behind(
     robot: &Robot,
     f: &FirmwareParams,
     late: impl Fn(u32) -> u32 + 'static,
+    sub_step: f64,
 ) -> Vec<f64> {
     let rate = f.fast_top_speed as f64;
     let beta = f.fast_accel as f64;
@@ -610,6 +617,7 @@ fn falling_behind(
         t + late(n) as f64 / 8.0 / rate
     });
     let mut rig = Rig::new(robot, left, Box::new(right));
+    rig.mouse.set_rotor_dt(sub_step);
     let mut headings = Vec::new();
     while rig.t < kick + 1.0 {
         rig.step();
@@ -625,13 +633,25 @@ fn falling_behind(
 /// makes it (8 intervals each 1/8 longer), and as its shaped one does
 /// (4, and 4 more half the robot file's yaw period later).
 pub fn yaw_ringing(robot: &Robot, f: &FirmwareParams) -> YawRinging {
-    let headings = falling_behind(robot, f, |n| n.min(8));
+    yaw_ringing_at(robot, f, ROTOR_DT)
+}
+
+/// [`yaw_ringing`] with the rotors and tyres integrated in sub-steps of
+/// `sub_step` seconds instead of the twin's [`ROTOR_DT`]: whether the
+/// twin's figures have converged.
+pub fn yaw_ringing_at(robot: &Robot, f: &FirmwareParams, sub_step: f64) -> YawRinging {
+    let headings = falling_behind(robot, f, |n| n.min(8), sub_step);
     // The halves as far apart as the firmware puts them at the top speed.
     let cfg = robot.firmware_config(f, 180, 12.0, 1, 900.0);
     let fast = firmware_core::Tables::new(&cfg).fast;
     let counts = fast.count(fast.index_for(cfg.timer_hz, cfg.fast_top_speed));
     let apart = cfg.yaw_half_period_steps(counts) as u32;
-    let shaped = falling_behind(robot, f, move |n| n.min(4) + n.saturating_sub(apart).min(4));
+    let shaped = falling_behind(
+        robot,
+        f,
+        move |n| n.min(4) + n.saturating_sub(apart).min(4),
+        sub_step,
+    );
     let before = headings.first().copied().unwrap_or(0.0);
     // Settled: the mean of the last 0.4 s, where the ringing has decayed
     // to a tenth.
@@ -674,12 +694,17 @@ pub fn yaw_ringing(robot: &Robot, f: &FirmwareParams) -> YawRinging {
     let k_motor = motor.teeth() * motor.pull_out(f.fast_top_speed as f64) / (wheel * wheel);
     let k = 1.0 / (1.0 / robot.tyre_stiffness_n_m + 1.0 / k_motor);
     let arm = robot.track_mm / 2000.0;
-    let predicted = std::f64::consts::PI * (robot.yaw_inertia_kg_m2 / (2.0 * arm * arm * k)).sqrt();
+    let stiffness = 2.0 * arm * arm * k;
+    let predicted = std::f64::consts::PI * (robot.yaw_inertia_kg_m2 / stiffness).sqrt();
+    // ζ = c / (2·√(K·I)) with the tyres' damping at the same arm.
+    let damping = 2.0 * arm * arm * robot.tyre_damping_n_s_m;
+    let predicted_damping = damping / (2.0 * (stiffness * robot.yaw_inertia_kg_m2).sqrt());
     YawRinging {
         steps_s: f.fast_top_speed,
         half_period_ms: half * 1000.0,
         predicted_ms: predicted * 1000.0,
         damping_ratio: decay / (std::f64::consts::PI.powi(2) + decay * decay).sqrt(),
+        predicted_damping,
         overshoot_deg: swings.first().copied().unwrap_or(0.0).to_degrees(),
         shaped_swing_deg: shaped_swing.to_degrees(),
         shaped_apart_steps: apart,
@@ -897,10 +922,33 @@ impl Validation {
                     r.half_period_ms, r.steps_s, r.predicted_ms
                 ));
             }
+            let off = r.damping_ratio / r.predicted_damping - 1.0;
+            if off.is_nan() || off.abs() > 0.15 {
+                out.push(format!(
+                    "{name} profile: the yaw ringing's damping ratio is {:.3}, not within 15 % of first principles' {:.3}",
+                    r.damping_ratio, r.predicted_damping
+                ));
+            }
             if r.shaped_swing_deg.is_nan() || r.shaped_swing_deg >= r.overshoot_deg / 4.0 {
                 out.push(format!(
                     "{name} profile: a shaped correction leaves the yaw swinging {:.2}°, not under a quarter of the unshaped one's {:.2}° (its halves {} steps apart; the twin's half period is {:.1} ms)",
                     r.shaped_swing_deg, r.overshoot_deg, r.shaped_apart_steps, r.half_period_ms
+                ));
+            }
+        }
+        for ((name, r), (_, fine)) in self.ringing.iter().zip(&self.ringing_fine) {
+            let (damping, half) = (
+                r.damping_ratio / fine.damping_ratio - 1.0,
+                r.half_period_ms / fine.half_period_ms - 1.0,
+            );
+            if damping.is_nan() || half.is_nan() || damping.abs() > 0.1 || half.abs() > 0.02 {
+                out.push(format!(
+                    "{name} profile: with sub-steps of {:.3} ms the yaw rings with damping ratio {:.3} and half period {:.1} ms, against {:.3} and {:.1} ms with an eighth of them: the sub-step is too coarse",
+                    ROTOR_DT * 1e3,
+                    r.damping_ratio,
+                    r.half_period_ms,
+                    fine.damping_ratio,
+                    fine.half_period_ms
                 ));
             }
         }
@@ -953,6 +1001,11 @@ pub fn validate(robot: &Robot) -> Validation {
             .profiles
             .iter()
             .map(|(name, p)| (name.clone(), yaw_ringing(robot, p)))
+            .collect(),
+        ringing_fine: robot
+            .profiles
+            .iter()
+            .map(|(name, p)| (name.clone(), yaw_ringing_at(robot, p, ROTOR_DT / 8.0)))
             .collect(),
         corrections: robot
             .profiles
