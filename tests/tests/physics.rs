@@ -168,8 +168,8 @@ fn a_search_correction_costs_the_body_the_half_step_the_firmware_counts() {
     // Every posture correction shortens the centre's travel by half a
     // step in the firmware's count. Made as a lag it does so in the twin;
     // the thesis' skipped pulse jolts the rotor and costs the body a
-    // third less, so the search drifts ahead of its count where no post
-    // puts it right (docs/faults.md).
+    // quarter less (0.76), so the search drifts ahead of its count where
+    // no post puts it right (docs/faults.md).
     let r = robot();
     for (name, p) in &r.profiles {
         let c = physics_checks::correction_cost(&r, p);
