@@ -19,9 +19,11 @@ use crate::physics::world::{Pose, World};
 use crate::robot::Robot;
 
 /// Rotor and tyre sub-step, s. The rotor's speed is solved implicitly
-/// in each ([`tyre::wheel`]), so the results do not depend on it: every
-/// figure of `mousetwin validate` is the same at an eighth of it (its
-/// check 8). Pulses land on their ticks whatever the sub-step.
+/// in each ([`tyre::wheel`]), so the results hardly depend on it: the
+/// yaw ringing is the same at an eighth of it (`mousetwin validate`,
+/// check 8), and so are the other checks but for a few milliseconds of
+/// the launches' slides (docs/physics.md, "Sub-steps"). Pulses land on
+/// their ticks whatever the sub-step.
 pub const ROTOR_DT: f64 = 2e-4;
 
 /// What one physics step measured.
@@ -241,7 +243,7 @@ impl Mouse {
     /// on the body, up to time `t` (s).
     pub fn advance_rotors(&mut self, t: f64) {
         let r = self.wheel_r;
-        let inertia = self.motor.inertia();
+        let (inertia, damping) = (self.motor.inertia(), self.motor.damping());
         let (inv_mass, inv_inertia) = (self.inv_mass, self.inv_inertia);
         // The loop works on locals, written back once at the end.
         let mut motion = self.motion;
@@ -255,6 +257,7 @@ impl Mouse {
                 let wheel = tyre::Rim {
                     radius: r,
                     inertia,
+                    damping,
                     speed: rotor.speed,
                     drive: rotor.drive(&self.motor, time),
                 };

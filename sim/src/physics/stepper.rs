@@ -85,6 +85,11 @@ impl MotorModel {
         self.inertia
     }
 
+    /// Back-EMF damping against the field's speed, N·m·s/rad.
+    pub fn damping(&self) -> f64 {
+        self.damping
+    }
+
     /// One full step, rad.
     pub fn step_rad(&self) -> f64 {
         self.step_rad
@@ -163,20 +168,17 @@ impl Rotor {
         self.field_speed(m, t_s) * m.steps_per_rad
     }
 
-    /// The motor's torque on the rotor now, as `drive − damping·ω` at a
-    /// rotor speed ω: `(drive, damping)` in N·m and N·m·s/rad. The drive is
-    /// the field's pull at the rotor's angle plus the back-EMF damping's
+    /// The motor's drive on the rotor now, N·m: its torque at a rotor
+    /// speed ω is `drive − damping·ω` ([`MotorModel::damping`]). The drive
+    /// is the field's pull at the rotor's angle plus the back-EMF damping's
     /// pull toward the field's speed; split so that a sub-step can take the
     /// damping at the speed it ends with (see [`crate::physics::tyre::wheel`]).
     #[inline]
-    pub fn drive(&mut self, m: &MotorModel, t_s: f64) -> (f64, f64) {
+    pub fn drive(&mut self, m: &MotorModel, t_s: f64) -> f64 {
         let steps_s = self.speed * m.steps_per_rad;
         let e = m.teeth * (self.commanded as f64 * m.step_rad - self.angle);
         let pull_out = m.pull_out_near(steps_s, &mut self.segment);
-        (
-            pull_out * e.sin() + m.damping * self.field_speed(m, t_s),
-            m.damping,
-        )
+        pull_out * e.sin() + m.damping * self.field_speed(m, t_s)
     }
 
     /// The speed acting over `dt`: turns the rotor. A slipped electrical
@@ -201,9 +203,9 @@ impl Rotor {
     /// taken at the new speed, then the turn.
     #[cfg(test)]
     fn advance(&mut self, m: &MotorModel, t_s: f64, dt: f64) {
-        let (drive, damping) = self.drive(m, t_s);
+        let drive = self.drive(m, t_s);
         let a = dt / m.inertia;
-        self.speed = (self.speed + a * drive) / (1.0 + a * damping);
+        self.speed = (self.speed + a * drive) / (1.0 + a * m.damping);
         self.turn(m, dt);
     }
 }

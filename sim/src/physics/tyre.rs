@@ -76,10 +76,12 @@ pub struct Rim {
     pub radius: f64,
     /// Rotor plus wheel inertia, kg·m².
     pub inertia: f64,
+    /// The motor's back-EMF damping, N·m·s/rad.
+    pub damping: f64,
     /// Rotor speed at the sub-step's start, rad/s.
     pub speed: f64,
-    /// The motor's torque as `drive − damping·ω`: (N·m, N·m·s/rad).
-    pub drive: (f64, f64),
+    /// The motor's drive, N·m: its torque is `drive − damping·ω`.
+    pub drive: f64,
 }
 
 /// One sub-step of `h` seconds of a wheel: the rotor driven by its motor
@@ -102,7 +104,7 @@ pub fn wheel(c: &Contact, brush: &mut Brush, body: &Motion, rotor: Rim, h: f64) 
     let ground = ground_velocity(c, body);
     let (along, side) = (ground.dot(&c.roll), ground.dot(&across));
     let (k, d, r) = (brush.stiffness, brush.damping, rotor.radius);
-    let (drive, damping) = rotor.drive;
+    let (drive, damping) = (rotor.drive, rotor.damping);
     let a = h / rotor.inertia;
     // Sticking: the rim's slip s = r·ω' − along moves the brush by s·h
     // and pushes back with k·(deflection + s·h) + d·s.
@@ -112,38 +114,29 @@ pub fn wheel(c: &Contact, brush: &mut Brush, body: &Motion, rotor: Rim, h: f64) 
     let slip = Vector2::new(r * stick - along, -side);
     let deflection = brush.deflection + slip * h;
     let f = deflection * k + slip * d;
-    if f.norm_squared() <= c.limit * c.limit {
+    let (speed, f, slip) = if f.norm_squared() <= c.limit * c.limit {
         brush.deflection = deflection;
-        let force = c.roll * f.x + across * f.y;
-        return (
-            stick,
-            Force {
-                force,
-                slip: 0.0,
-                sliding: false,
-            },
-        );
-    }
-    // Sliding: the limit pushes on the rim; the rotor follows the drive.
-    let f = f * (c.limit / f.norm());
-    let speed = (rotor.speed + a * (drive - r * f.x)) / (1.0 + a * damping);
-    let slip = Vector2::new(r * speed - along, -side);
-    brush.deflection += slip * h;
-    // The bristles' spring force cannot exceed the limit either; what the
-    // slip adds beyond it is slid, not stored.
-    let spring = brush.deflection.norm() * k;
-    if spring > c.limit {
-        brush.deflection *= c.limit / spring;
-    }
-    let force = c.roll * f.x + across * f.y;
-    (
-        speed,
-        Force {
-            force,
-            slip: slip.norm(),
-            sliding: true,
-        },
-    )
+        (stick, f, None)
+    } else {
+        // Sliding: the limit pushes on the rim; the rotor follows the drive.
+        let f = f * (c.limit / f.norm());
+        let speed = (rotor.speed + a * (drive - r * f.x)) / (1.0 + a * damping);
+        let slip = Vector2::new(r * speed - along, -side);
+        brush.deflection += slip * h;
+        // The bristles' spring force cannot exceed the limit either; what
+        // the slip adds beyond it is slid, not stored.
+        let spring = brush.deflection.norm() * k;
+        if spring > c.limit {
+            brush.deflection *= c.limit / spring;
+        }
+        (speed, f, Some(slip.norm()))
+    };
+    let force = Force {
+        force: c.roll * f.x + across * f.y,
+        slip: slip.unwrap_or(0.0),
+        sliding: slip.is_some(),
+    };
+    (speed, force)
 }
 
 /// The force of a skid sliding on the floor.
@@ -205,8 +198,9 @@ mod tests {
             let rotor = Rim {
                 radius: 1.0,
                 inertia: f64::INFINITY,
+                damping: 0.0,
                 speed: 0.1,
-                drive: (0.0, 0.0),
+                drive: 0.0,
             };
             f = wheel(&c, &mut b, &rest(), rotor, 1e-4).1;
             let expected = 3600.0 * 0.1 * 1e-4 * (i + 1) as f64;
