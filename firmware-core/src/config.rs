@@ -3,6 +3,7 @@
 
 use crate::brain::{ConfigError, MotionLimits};
 use crate::motion::accel::AccelTable;
+use crate::motion::arc::Geometry;
 
 /// The robot-specific constants the firmware is built with.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -17,13 +18,15 @@ pub struct Config {
     pub cell_mm: u32,
     /// Search-run acceleration, steps/s² (the thesis' β = 1000).
     pub search_accel: u32,
-    /// Search speed on straights and (outer wheel) in turns, steps/s.
+    /// Search speed on straights and in turns (the outer wheel's in the
+    /// thesis' turns, the centre's in clothoids), steps/s.
     pub search_speed: u32,
     /// Fast-run acceleration, steps/s².
     pub fast_accel: u32,
     /// Fast-run top speed, steps/s.
     pub fast_top_speed: u32,
-    /// Fast-run speed of the outer wheel in turns, steps/s.
+    /// Fast-run speed into and in turns (the outer wheel's in the thesis'
+    /// turns, the centre's in clothoids), steps/s.
     pub fast_turn_speed: u32,
     /// Straight before and after a continuous turn's arc, µm: the arc's
     /// radius is half a cell less this.
@@ -41,6 +44,12 @@ pub struct Config {
     pub fast_turn_inset_um: i32,
     /// [`Config::turn_lag_um`] for fast-run turns, µm.
     pub fast_turn_lag_um: u32,
+    /// The search's continuous turns are clothoids at the straight's speed
+    /// (else the thesis': the outer wheel at that speed, the inner one
+    /// slowed; [`crate::motion::arc`]).
+    pub search_clothoid_turns: bool,
+    /// The fast runs' continuous turns are clothoids.
+    pub fast_clothoid_turns: bool,
     /// Continuous 90° turns in the search (else stop and pivot, §4.3).
     pub search_continuous_turns: bool,
     /// Continuous 90° turns in fast runs.
@@ -92,13 +101,49 @@ impl Config {
         (radius.saturating_sub(half_track), radius + half_track)
     }
 
+    /// The acceleration at which a clothoid turn's wheels part, steps/s²,
+    /// for a turn at `speed` steps/s: each wheel changes speed by
+    /// Δ = v·b/R (b half the track, R the turn's radius) over the body's
+    /// whole yaw period (twice [`Config::yaw_half_period_us`]), so that the
+    /// yaw rate's ramp leaves no ringing behind it (a ramp as long as the
+    /// mode's period excites none). Without a yaw period, over 0.1 s.
+    pub const fn turn_accel(&self, speed: u32) -> u32 {
+        let radius = (self.cell_mm as u64 * 500).saturating_sub(self.turn_straight_um as u64);
+        let delta =
+            speed as u64 * (self.track_um as u64 / 2) / if radius == 0 { 1 } else { radius };
+        let period_us = if self.yaw_half_period_us == 0 {
+            100_000
+        } else {
+            2 * self.yaw_half_period_us as u64
+        };
+        let beta = delta * 1_000_000 / period_us;
+        if beta == 0 { 1 } else { beta as u32 }
+    }
+
+    /// A continuous turn's geometry, its radius drawn in by `inset_um`,
+    /// a clothoid or the thesis' turn.
+    pub fn turn_geometry(&self, inset_um: i64, clothoid: bool) -> Geometry {
+        let (r1, r2) = self.turn_radii();
+        Geometry {
+            radius_um: ((r1 + r2) / 2).saturating_add_signed(-inset_um),
+            half_track_um: self.track_um as u64 / 2,
+            step_nm: self.step_nm as u64,
+            timer_hz: self.timer_hz,
+            clothoid,
+        }
+    }
+
     /// The motion limits the fast-run plan assumes: the fast-run
-    /// acceleration and top speed, and a turn's centre speed, (1 + K)/2 of
-    /// the outer wheel's.
+    /// acceleration and top speed, and a turn's centre speed ((1 + K)/2 of
+    /// the outer wheel's in the thesis' turns).
     pub fn fast_limits(&self) -> MotionLimits {
         let mm_s = |steps: u32| (steps as u64 * self.step_nm as u64 / 1_000_000) as u32;
         let (r1, r2) = self.turn_radii();
-        let turn_centre = (self.fast_turn_speed as u64 * (r1 + r2) / (2 * r2)) as u32;
+        let turn_centre = if self.fast_clothoid_turns {
+            self.fast_turn_speed
+        } else {
+            (self.fast_turn_speed as u64 * (r1 + r2) / (2 * r2)) as u32
+        };
         MotionLimits {
             cell_mm: self.cell_mm,
             accel_mm_s2: mm_s(self.fast_accel).max(1),
@@ -108,13 +153,20 @@ impl Config {
     }
 }
 
-/// The two acceleration tables; constant data (flash on the board).
+/// The acceleration tables; constant data (flash on the board: 2 KiB
+/// each, 8 KiB of the LM3S615's 32 KiB).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Tables {
     /// Search table (search acceleration).
     pub search: AccelTable,
     /// Fast-run table (fast-run acceleration).
     pub fast: AccelTable,
+    /// The search's clothoid turns: their wheels part along it
+    /// ([`Config::turn_accel`] at the search speed).
+    pub search_turn: AccelTable,
+    /// The fast runs' clothoid turns ([`Config::turn_accel`] at the
+    /// fast-run turn speed).
+    pub fast_turn: AccelTable,
 }
 
 impl Tables {
@@ -123,6 +175,8 @@ impl Tables {
         Tables {
             search: AccelTable::new(cfg.timer_hz, cfg.search_accel),
             fast: AccelTable::new(cfg.timer_hz, cfg.fast_accel),
+            search_turn: AccelTable::new(cfg.timer_hz, cfg.turn_accel(cfg.search_speed)),
+            fast_turn: AccelTable::new(cfg.timer_hz, cfg.turn_accel(cfg.fast_turn_speed)),
         }
     }
 }

@@ -32,6 +32,8 @@ pub const THESIS: Config = Config {
     turn_lag_um: 1_600,
     fast_turn_inset_um: -800,
     fast_turn_lag_um: 1_600,
+    search_clothoid_turns: false,
+    fast_clothoid_turns: false,
     search_continuous_turns: true,
     fast_continuous_turns: true,
     align_um: 31_000,

@@ -2,7 +2,7 @@
 //! kinematic turn radius, the friction limit laterally and longitudinally,
 //! and lost steps, on the default robot.
 
-use mousetwin::robot::Robot;
+use mousetwin::robot::{FirmwareParams, Robot};
 use mousetwin::scene;
 use mousetwin::study::physics_checks;
 
@@ -112,6 +112,29 @@ fn the_turn_calibration_in_the_robot_file_is_what_the_twin_measures() {
             assert!((arc.behind_mm - lag).abs() < 0.5, "{name}: {arc:?}");
         }
     }
+}
+
+#[test]
+fn a_clothoid_turn_neither_slides_its_tyres_nor_rings_the_body_as_the_thesis_turn_does() {
+    // The fast profile's search turn at 200 steps/s, both ways. The
+    // thesis' turn slows the inner wheel within a few steps and the centre
+    // with it, so the inner tyre slides and the yaw mode is struck; the
+    // clothoid parts the wheels at constant acceleration over one yaw
+    // period.
+    let r = robot();
+    use physics_checks::TurnOf;
+    let turns = |clothoid| FirmwareParams {
+        search_clothoid_turns: clothoid,
+        ..r.profiles["fast"].clone()
+    };
+    let clothoid = physics_checks::arc_offset(&r, &turns(true), TurnOf::Search);
+    let thesis = physics_checks::arc_offset(&r, &turns(false), TurnOf::Search);
+    assert!(clothoid.slid_mm < 0.1, "{clothoid:?}");
+    assert!(thesis.slid_mm > 1.0, "{thesis:?}");
+    assert!(
+        clothoid.swing_deg < thesis.swing_deg / 2.0,
+        "{clothoid:?} {thesis:?}"
+    );
 }
 
 #[test]

@@ -1,7 +1,8 @@
 //! Motion: the stepper acceleration table of §4.2, one motor's drive
 //! through legs of steps, the queue of segments both motors take their
-//! legs from, and the geometry of the moves (straights, arcs, pivots).
+//! legs from, and the continuous turns' legs.
 
 pub mod accel;
+pub mod arc;
 pub mod motor;
 pub(crate) mod queue;

@@ -23,8 +23,21 @@ pub enum Profile {
         /// Index of the leg's last step.
         end: u16,
     },
+    /// A clothoid turn's wheel: along the table toward index `peak` (up
+    /// for the outer wheel, down for the inner), one index a step; there
+    /// at `count` timer counts a step (the exact speed the turn's radius
+    /// needs, between two of the table's); and back in time to end the
+    /// leg at index `end`.
+    Turn {
+        /// Index the wheel ramps to.
+        peak: u16,
+        /// Index of the leg's last step.
+        end: u16,
+        /// Timer counts of a step at the peak.
+        count: u32,
+    },
     /// Hold the entry index with the counts scaled: the inner wheel of a
-    /// continuous turn. Over the first and last `ramp` steps the scale
+    /// thesis-style continuous turn. Over the first and last `ramp` steps the scale
     /// moves linearly between 1 and `num / den` (the wheels' speeds change
     /// smoothly); in between the inner wheel runs at `den / num` of the
     /// outer's speed.
@@ -73,13 +86,26 @@ pub(crate) struct Drive {
     /// Steps until each pending second half of a shaped lag begins (0:
     /// none).
     echoes: [u16; ECHOES],
+    /// The leg is a clothoid turn's: its indices are on the turn's table.
+    turning: bool,
 }
 
 impl Drive {
-    /// Starts `leg` and returns the timer count to the first step.
+    /// Starts `leg` and returns the timer count to the first step (`table`
+    /// is the turn's for a clothoid turn's leg, else the run's). A turn's leg (on the turn's table) starts from its entry index; the
+    /// leg after it from `hold` again.
     pub fn begin(&mut self, leg: Leg, table: &AccelTable, hold: u16) -> u32 {
         self.leg = Some(leg);
         self.remaining = leg.steps;
+        let turning = matches!(leg.profile, Profile::Turn { .. });
+        if let Profile::Turn { end, .. } = leg.profile
+            && self.moving
+        {
+            self.index = end;
+        } else if self.turning {
+            self.index = hold;
+        }
+        self.turning = turning;
         if let Profile::Scaled { .. } = leg.profile {
             // The inner wheel of a turn runs at its share of the turn
             // speed, whatever speed the straight before it ended at.
@@ -107,6 +133,12 @@ impl Drive {
     /// Steps left in the current leg.
     pub fn remaining(&self) -> u32 {
         self.remaining
+    }
+
+    /// Whether the current (or last) leg is a clothoid turn's, timed on
+    /// the turn's table.
+    pub fn turning(&self) -> bool {
+        self.turning
     }
 
     /// Whether the motor has stepped since it last came to rest.
@@ -224,22 +256,45 @@ impl Drive {
     fn next_index(&self, leg: Leg, left: u32) -> u16 {
         match leg.profile {
             Profile::Scaled { .. } => self.index,
-            Profile::Ramp { top, end } => {
+            Profile::Turn { peak, end, .. } if peak < end => {
+                // Down first: the slowest of one index down, the same or
+                // one up that can still climb back to `end` in time.
                 let i = self.index;
-                let fits = |j: u16| j <= top && (j.saturating_sub(end) as u32) < left;
-                if fits(i + 1) {
-                    i + 1
+                let fits = |j: u16| j >= peak && ((end - j.min(end)) as u32) < left;
+                if i > 0 && fits(i - 1) {
+                    i - 1
                 } else if fits(i) {
                     i
                 } else {
-                    i.saturating_sub(1)
+                    i + 1
                 }
             }
+            Profile::Turn { peak, end, .. } => Self::ramp_index(self.index, peak, end, left),
+            Profile::Ramp { top, end } => Self::ramp_index(self.index, top, end, left),
+        }
+    }
+
+    /// The fastest of one index down from `i`, the same or one up that
+    /// stays under `top` and can still ramp down to `end` over the `left`
+    /// steps after it.
+    fn ramp_index(i: u16, top: u16, end: u16, left: u32) -> u16 {
+        let fits = |j: u16| j <= top && (j.saturating_sub(end) as u32) < left;
+        if fits(i + 1) {
+            i + 1
+        } else if fits(i) {
+            i
+        } else {
+            i.saturating_sub(1)
         }
     }
 
     fn counts(&mut self, table: &AccelTable) -> u32 {
         let mut c = table.count(self.index) as u64;
+        if let Some(Profile::Turn { peak, count, .. }) = self.leg.map(|l| l.profile)
+            && self.index == peak
+        {
+            c = count as u64;
+        }
         if let Some(leg) = self.leg
             && let Profile::Scaled { num, den, ramp } = leg.profile
         {
@@ -260,6 +315,56 @@ impl Drive {
             c += c / 8;
         }
         c.min(u32::MAX as u64) as u32
+    }
+}
+
+/// One motor's timer counts for legs in turn, as its timer interrupt
+/// would time them: what host-side checks drive a simulated motor with
+/// (`mousetwin validate` times its turns with the firmware's own).
+pub struct Counts<'t> {
+    drive: Drive,
+    tables: [&'t AccelTable; 2],
+    hold: u16,
+}
+
+impl<'t> Counts<'t> {
+    /// A motor at rest on the run's `table` (and `turn_table` for
+    /// clothoid turns), whose turns are entered at index `hold`.
+    pub fn new(table: &'t AccelTable, turn_table: &'t AccelTable, hold: u16) -> Counts<'t> {
+        Counts {
+            drive: Drive::default(),
+            tables: [table, turn_table],
+            hold,
+        }
+    }
+
+    /// A motor already stepping at index `entry` of `table`, as at the end
+    /// of a straight that ended there (a turn entered at that speed).
+    pub fn at_speed(table: &'t AccelTable, turn_table: &'t AccelTable, entry: u16) -> Counts<'t> {
+        let mut counts = Counts::new(table, turn_table, entry);
+        let straight = Leg {
+            steps: entry as u32 + 1,
+            forward: true,
+            profile: Profile::Ramp {
+                top: entry,
+                end: entry,
+            },
+        };
+        counts.leg(straight).for_each(drop);
+        counts
+    }
+
+    /// The counts of `leg`'s steps, each from the step before it (the
+    /// first from the previous leg's last step, or from rest).
+    pub fn leg(&mut self, leg: Leg) -> impl Iterator<Item = u32> + '_ {
+        let turn = matches!(leg.profile, Profile::Turn { .. });
+        let table = self.tables[turn as usize];
+        let mut next = Some(self.drive.begin(leg, table, self.hold));
+        core::iter::from_fn(move || {
+            let c = next?;
+            next = self.drive.tick(table).1;
+            Some(c)
+        })
     }
 }
 

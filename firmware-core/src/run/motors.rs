@@ -8,14 +8,14 @@ use super::{Firmware, LOOKAHEAD};
 use crate::board::Board;
 use crate::brain::Outcome;
 use crate::motion::accel::AccelTable;
-use crate::motion::motor::Motor;
+use crate::motion::motor::{Motor, Profile};
 use crate::motion::queue::{Segment, Straight};
 
 impl<'t> Firmware<'t> {
     /// A motor's timer compare match: issue its step, program the next.
     pub fn on_timer<B: Board>(&mut self, motor: Motor, hw: &mut B) {
         let m = motor as usize;
-        let (tick, next) = self.drives[m].tick(self.table());
+        let (tick, next) = self.drives[m].tick(self.table_of(m));
         if let Some(forward) = tick.pulse {
             hw.pulse(motor, forward);
             if motor == Motor::Left {
@@ -75,6 +75,24 @@ impl<'t> Firmware<'t> {
         }
     }
 
+    /// The table the run's clothoid turns part their wheels along.
+    pub(super) fn turn_table(&self) -> &'t AccelTable {
+        if self.fast_table {
+            &self.tables.fast_turn
+        } else {
+            &self.tables.search_turn
+        }
+    }
+
+    /// The table motor `m`'s leg is timed on.
+    pub(super) fn table_of(&self, m: usize) -> &'t AccelTable {
+        if self.drives[m].turning() {
+            self.turn_table()
+        } else {
+            self.table()
+        }
+    }
+
     /// Queues `seg`. A move that does not fit is a fault of the firmware,
     /// never motion dropped unseen: the run ends with
     /// [`Outcome::QueueFull`], and the motion already queued runs out.
@@ -108,7 +126,12 @@ impl<'t> Firmware<'t> {
                     self.episode = Episode::default();
                 }
                 let (_, turn) = self.cruise();
-                let counts = self.drives[m].begin(seg.legs[m], self.table(), turn);
+                let table = if matches!(seg.legs[m].profile, Profile::Turn { .. }) {
+                    self.turn_table()
+                } else {
+                    self.table()
+                };
+                let counts = self.drives[m].begin(seg.legs[m], table, turn);
                 hw.arm(motor, Some(counts));
             }
             None => {

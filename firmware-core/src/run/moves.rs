@@ -6,6 +6,7 @@
 use super::Firmware;
 use crate::brain::Move;
 use crate::maze::Rel;
+use crate::motion::arc::{TurnLegs, quarter_circle};
 use crate::motion::motor::{Leg, Profile};
 use crate::motion::queue::{Segment, Straight};
 
@@ -29,11 +30,6 @@ pub(super) enum Place {
     Centre,
 }
 
-/// A quarter of the circumference of radius `r_um`, µm (π ≈ 355/113).
-fn quarter_circle(r_um: u64) -> u64 {
-    355 * r_um / 226
-}
-
 impl Firmware<'_> {
     pub(super) fn cruise(&self) -> (u16, u16) {
         if self.fast_table {
@@ -53,6 +49,15 @@ impl Firmware<'_> {
             )
         } else {
             (self.cfg.turn_inset_um as i64, self.cfg.turn_lag_um as u64)
+        }
+    }
+
+    /// Whether the current run's continuous turns are clothoids.
+    fn clothoid_turns(&self) -> bool {
+        if self.fast_table {
+            self.cfg.fast_clothoid_turns
+        } else {
+            self.cfg.search_clothoid_turns
         }
     }
 
@@ -88,7 +93,17 @@ impl Firmware<'_> {
                 // A short straight, the arc, and the same straight out: on
                 // the straights the walls can fix the position.
                 let (_, speed) = self.cruise();
-                let lead = self.cfg.turn_straight_um as u64;
+                let (inset, lag) = self.turn_calibration();
+                // The arc's radius is drawn in by the inset; clothoids
+                // shorten the straights beside it.
+                let arc = self.cfg.turn_geometry(inset, self.clothoid_turns()).arc(
+                    self.table(),
+                    speed,
+                    self.turn_table(),
+                    mv.turn,
+                );
+                let lead = (self.cfg.turn_straight_um as u64)
+                    .saturating_add_signed(-(arc.shorten_um as i64));
                 if lead > 0 {
                     let kind = if self.read_walls().front {
                         Straight::LeadIn
@@ -97,10 +112,9 @@ impl Firmware<'_> {
                     };
                     self.queue_straight(lead, speed, speed, kind);
                 }
-                self.queue_arc(mv.turn);
-                // The arc is drawn in by the inset; the straight after it
-                // makes up the inset and the calibrated lag.
-                let (inset, lag) = self.turn_calibration();
+                self.queue_arc(arc);
+                // The straight after it makes up the inset and the
+                // calibrated lag.
                 ((cells - 1) * cell + lead + lag).saturating_add_signed(inset)
             }
             (turn, Place::Edge) => {
@@ -175,46 +189,10 @@ impl Firmware<'_> {
         self.place = Place::Centre;
     }
 
-    /// A continuous 90° turn at the current speed, to (nearly) the next
-    /// cell's edge: its radius is drawn in by the calibrated inset.
-    pub(super) fn queue_arc(&mut self, turn: Rel) {
-        let (r1, r2) = self.cfg.turn_radii();
-        let (inset, _) = self.turn_calibration();
-        let drawn_in = |r: u64| r.saturating_add_signed(-inset);
-        let (r1, r2) = (drawn_in(r1), drawn_in(r2));
-        let (inner, outer) = (
-            self.steps(quarter_circle(r1)).max(1),
-            self.steps(quarter_circle(r2)).max(1),
-        );
-        let (_, speed) = self.cruise();
-        let outer_leg = Leg {
-            steps: outer,
-            forward: true,
-            profile: Profile::Ramp {
-                top: speed,
-                end: speed,
-            },
-        };
-        // The inner wheel's speed ramps over a fifth of its steps at each
-        // end; the scale in between makes both wheels finish together:
-        // 2·Σ(1 + (S−1)k/r) + (n − 2r)·S = N gives S = (N − r + 1)/(n − r + 1).
-        let ramp = (inner / 5).max(1);
-        let inner_leg = Leg {
-            steps: inner,
-            forward: true,
-            profile: Profile::Scaled {
-                num: (outer - ramp + 1) as u16,
-                den: (inner - ramp + 1) as u16,
-                ramp: ramp as u16,
-            },
-        };
-        let legs = if turn == Rel::Left {
-            [inner_leg, outer_leg]
-        } else {
-            [outer_leg, inner_leg]
-        };
+    /// A continuous 90° turn, to (nearly) the next cell's edge.
+    fn queue_arc(&mut self, arc: TurnLegs) {
         self.push(Segment {
-            legs,
+            legs: arc.legs,
             decide: false,
             straight: None,
         });

@@ -349,7 +349,7 @@ impl Firmware<'_> {
         // fewer, only while cruising (so that the leg still ends on time
         // and both wheels start their next legs together). Faster than the
         // search speed it is dropped in two halves where both fit.
-        let counts = self.drives[m].counts_now(self.table());
+        let counts = self.drives[m].counts_now(self.table_of(m));
         let apart = if counts < self.cfg.timer_hz / self.cfg.search_speed {
             self.cfg.yaw_half_period_steps(counts)
         } else {

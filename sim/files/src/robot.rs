@@ -159,7 +159,8 @@ pub struct FirmwareParams {
     pub fast_accel: u32,
     /// Fast-run top speed, steps/s.
     pub fast_top_speed: u32,
-    /// Fast-run outer-wheel speed in turns, steps/s.
+    /// Fast-run speed into and in turns, steps/s: the outer wheel's in
+    /// the thesis' turns, the centre's in clothoids.
     pub fast_turn_speed: u32,
     /// Pivot peak wheel speed, steps/s.
     pub pivot_speed: u32,
@@ -177,6 +178,15 @@ pub struct FirmwareParams {
     pub fast_turn_inset_mm: f64,
     /// `turn_lag_mm` for fast-run turns.
     pub fast_turn_lag_mm: f64,
+    /// The search's continuous turns as clothoids at the straight's speed,
+    /// the wheels parting at constant acceleration over the body's yaw
+    /// period (false, the default: the thesis' turn, the outer wheel at
+    /// speed and the inner one slowed).
+    #[serde(default)]
+    pub search_clothoid_turns: bool,
+    /// The fast runs' continuous turns as clothoids.
+    #[serde(default)]
+    pub fast_clothoid_turns: bool,
     /// Continuous 90° turns in the search (false: stop, pivot, go).
     pub search_continuous_turns: bool,
     /// Continuous 90° turns in fast runs.
@@ -252,6 +262,8 @@ impl Robot {
             turn_lag_um: (f.turn_lag_mm * 1000.0).round() as u32,
             fast_turn_inset_um: (f.fast_turn_inset_mm * 1000.0).round() as i32,
             fast_turn_lag_um: (f.fast_turn_lag_mm * 1000.0).round() as u32,
+            search_clothoid_turns: f.search_clothoid_turns,
+            fast_clothoid_turns: f.fast_clothoid_turns,
             search_continuous_turns: f.search_continuous_turns,
             fast_continuous_turns: f.fast_continuous_turns,
             align_um: (align_mm * 1000.0).round() as u32,
@@ -270,16 +282,34 @@ impl Robot {
     /// pitch, m/s²: (straight, lateral in a turn).
     pub fn planned_accelerations(&self, f: &FirmwareParams, cell_mm: f64) -> (f64, f64) {
         let straight = f.fast_accel.max(f.search_accel) as f64 * self.step_m();
-        let outer = f.fast_turn_speed.max(f.search_speed) as f64;
-        (straight, self.turn_lateral_m_s2(f, outer, cell_mm))
+        let lateral = self
+            .turn_lateral_m_s2(f, f.search_speed as f64, cell_mm, f.search_clothoid_turns)
+            .max(self.turn_lateral_m_s2(
+                f,
+                f.fast_turn_speed as f64,
+                cell_mm,
+                f.fast_clothoid_turns,
+            ));
+        (straight, lateral)
     }
 
     /// The lateral acceleration v²/R at the axle midpoint of profile `f`'s
-    /// continuous turn (radius half a cell less its straights) with the
-    /// outer wheel at `outer_steps_s`, in a maze of `cell_mm` pitch, m/s².
-    pub fn turn_lateral_m_s2(&self, f: &FirmwareParams, outer_steps_s: f64, cell_mm: f64) -> f64 {
+    /// continuous turn (radius half a cell less its straights) at a turn
+    /// speed of `steps_s` (the outer wheel's in the thesis' turns, the
+    /// centre's in clothoids), in a maze of `cell_mm` pitch, m/s².
+    pub fn turn_lateral_m_s2(
+        &self,
+        f: &FirmwareParams,
+        steps_s: f64,
+        cell_mm: f64,
+        clothoid: bool,
+    ) -> f64 {
         let r = (cell_mm / 2.0 - f.turn_straight_mm) / 1000.0;
-        let centre = outer_steps_s * self.step_m() * r / (r + self.track_mm / 2000.0);
+        let centre = if clothoid {
+            steps_s * self.step_m()
+        } else {
+            steps_s * self.step_m() * r / (r + self.track_mm / 2000.0)
+        };
         centre * centre / r
     }
 

@@ -88,24 +88,28 @@ fn print_checks(robot: &Robot, v: &Validation, failures: &[String]) {
     }
     for (name, turn, arc) in &v.arcs {
         let p = &robot.profiles[name];
-        let (what, inset, lag) = match turn {
+        let (what, clothoid, inset, lag) = match turn {
             TurnOf::Search => (
                 "search",
+                p.search_clothoid_turns,
                 ("turn_inset_mm", p.turn_inset_mm),
                 ("turn_lag_mm", p.turn_lag_mm),
             ),
             TurnOf::FastRun => (
                 "fast-run",
+                p.fast_clothoid_turns,
                 ("fast_turn_inset_mm", p.fast_turn_inset_mm),
                 ("fast_turn_lag_mm", p.fast_turn_lag_mm),
             ),
         };
         println!(
-            "turn calibration, {name} profile: a {what} arc ends {:.1} mm outside and {:.1} mm behind its kinematic end, {:.2}° short, the heading swinging ±{:.2}° from 0.05 s after the arc (robot file: {} {}, {} {})",
+            "turn calibration, {name} profile: a {what} {} ends {:.1} mm outside and {:.1} mm behind its kinematic end, {:.2}° short, the heading swinging ±{:.2}° from 0.05 s after the arc, the tyres sliding {:.2} mm (robot file: {} {}, {} {})",
+            if clothoid { "clothoid" } else { "arc" },
             arc.outside_mm,
             arc.behind_mm,
             arc.under_deg,
             arc.swing_deg,
+            arc.slid_mm,
             inset.0,
             inset.1,
             lag.0,

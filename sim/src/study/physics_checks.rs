@@ -24,7 +24,8 @@
 //!    `π·√(I / (2·(b/2)²·k))`, `k` the tyre's stiffness in series with the
 //!    motor's (`teeth · pull-out torque / r²` at the rim).
 
-use firmware_core::{AccelTable, Motor};
+use firmware_core::motion::motor::Counts;
+use firmware_core::{AccelTable, Motor, Rel, Tables};
 use serde::Serialize;
 
 use crate::physics::mouse::{Mouse, ROTOR_DT, StepSample};
@@ -438,6 +439,9 @@ pub struct ArcOffset {
     /// arc to the reading (half the largest minus the smallest), degrees:
     /// the body ringing in yaw after the arc's end.
     pub swing_deg: f64,
+    /// How far the tyres slid (both together) from the arc's start to the
+    /// reading, mm.
+    pub slid_mm: f64,
 }
 
 /// Which run's turn an arc check drives.
@@ -450,9 +454,11 @@ pub enum TurnOf {
 }
 
 /// A straight cell at the turn's speed, the firmware's uncalibrated right
-/// arc (its radius, outer wheel at speed, inner eased in and out), and
-/// straight on: the body against the pulses' kinematic pose 0.25 s after
-/// the arc, and its heading's swing over the last 0.2 s of that.
+/// turn (the thesis': its radius, outer wheel at speed, inner eased in and
+/// out; a clothoid: the firmware's own legs and timer counts,
+/// [`firmware_core::motion::arc`]), and straight on: the body against the
+/// pulses' kinematic pose 0.25 s after the arc, its heading's swing over
+/// the last 0.2 s of that, and what the tyres slid from the arc's start.
 pub fn arc_offset(robot: &Robot, profile: &FirmwareParams, turn: TurnOf) -> ArcOffset {
     let cfg = robot.firmware_config(profile, 180, 12.0, 1, 900.0);
     let step = robot.step_m();
@@ -487,14 +493,45 @@ pub fn arc_offset(robot: &Robot, profile: &FirmwareParams, turn: TurnOf) -> ArcO
         right.push(t);
     }
     let (mut tl, mut tr) = (t, t);
-    for _ in 0..outer {
-        tl += 1.0 / rate;
-        left.push(tl);
-    }
-    for k in 1..=inner {
-        let edge = k.min(inner + 1 - k).min(ramp) as f64;
-        tr += (1.0 + (scale - 1.0) * edge / ramp as f64) / rate;
-        right.push(tr);
+    let arc_start = t;
+    let clothoid = match turn {
+        TurnOf::Search => cfg.search_clothoid_turns,
+        TurnOf::FastRun => cfg.fast_clothoid_turns,
+    };
+    if clothoid {
+        // The firmware's own legs and timer counts, entered at the turn
+        // speed's index.
+        let tables = Tables::new(&cfg);
+        let (table, turn_table) = match turn {
+            TurnOf::Search => (&tables.search, &tables.search_turn),
+            TurnOf::FastRun => (&tables.fast, &tables.fast_turn),
+        };
+        let entry = table.index_for(cfg.timer_hz, rate as u32);
+        let arc = cfg
+            .turn_geometry(0, true)
+            .arc(table, entry, turn_table, Rel::Right);
+        let f = cfg.timer_hz as f64;
+        for (leg, (t, train)) in arc
+            .legs
+            .into_iter()
+            .zip([(&mut tl, &mut left), (&mut tr, &mut right)])
+        {
+            let mut counts = Counts::at_speed(table, turn_table, entry);
+            for c in counts.leg(leg) {
+                *t += c as f64 / f;
+                train.push(*t);
+            }
+        }
+    } else {
+        for _ in 0..outer {
+            tl += 1.0 / rate;
+            left.push(tl);
+        }
+        for k in 1..=inner {
+            let edge = k.min(inner + 1 - k).min(ramp) as f64;
+            tr += (1.0 + (scale - 1.0) * edge / ramp as f64) / rate;
+            right.push(tr);
+        }
     }
     let mut t = tl.max(tr);
     let end = t + 0.25;
@@ -524,8 +561,12 @@ pub fn arc_offset(robot: &Robot, profile: &FirmwareParams, turn: TurnOf) -> ArcO
     // After the arc both wheels step together: the kinematic heading
     // stays `th`.
     let (mut low, mut high) = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut slid = 0.0;
     while rig.t < end - 1e-9 {
-        rig.step();
+        let sample = rig.step();
+        if rig.t > arc_start {
+            slid += sample.slid[0] + sample.slid[1];
+        }
         if rig.t >= end - 0.2 {
             let off = rig.mouse.world.pose().heading - th;
             (low, high) = (low.min(off), high.max(off));
@@ -541,6 +582,7 @@ pub fn arc_offset(robot: &Robot, profile: &FirmwareParams, turn: TurnOf) -> ArcO
         // A right turn: short means the heading stayed above the target.
         under_deg: (p.heading - th).to_degrees(),
         swing_deg: ((high - low) / 2.0).to_degrees(),
+        slid_mm: slid * 1000.0,
     }
 }
 
@@ -824,7 +866,8 @@ pub struct ProfileLimits {
     /// Lateral acceleration at the centre of a fast-run turn, m/s².
     pub fast_turn_m_s2: f64,
     /// The fast-run turn speed at which a turn's centre reaches the grip
-    /// margin (v² / R = grip_margin·μ·g), outer wheel, steps/s.
+    /// margin (v² / R = grip_margin·μ·g), steps/s (the outer wheel's in the
+    /// thesis' turns, the centre's in clothoids).
     pub turn_speed_at_margin: f64,
     /// Torque one motor needs to accelerate at the fast-run acceleration
     /// (half the mass's force at the wheel, and the rotor), mN·m.
@@ -838,10 +881,12 @@ pub struct ProfileLimits {
 
 /// A profile's motion against the grip margin and the pull-out curve.
 pub fn profile_limits(robot: &Robot, name: &str, f: &FirmwareParams) -> ProfileLimits {
-    let centre = |outer_steps: u32| robot.turn_lateral_m_s2(f, outer_steps as f64, 180.0);
+    let lateral =
+        |steps: u32, clothoid: bool| robot.turn_lateral_m_s2(f, steps as f64, 180.0, clothoid);
     let margin = robot.grip_margin * robot.tyre_mu * G;
     // v²/R grows with the square of the wheels' speed.
-    let outer_at_margin = (margin / robot.turn_lateral_m_s2(f, 1.0, 180.0)).sqrt();
+    let fast = f.fast_clothoid_turns;
+    let speed_at_margin = (margin / robot.turn_lateral_m_s2(f, 1.0, 180.0, fast)).sqrt();
     let a = f.fast_accel as f64 * robot.step_m();
     let wheel = robot.wheel_radius_mm / 1000.0;
     let torque = robot.mass_kg * a / 2.0 * wheel + robot.motor.rotor_inertia_kg_m2 * a / wheel;
@@ -857,9 +902,9 @@ pub fn profile_limits(robot: &Robot, name: &str, f: &FirmwareParams) -> ProfileL
         name: name.to_string(),
         margin_m_s2: margin,
         fast_accel_m_s2: a,
-        search_turn_m_s2: centre(f.search_speed),
-        fast_turn_m_s2: centre(f.fast_turn_speed),
-        turn_speed_at_margin: outer_at_margin,
+        search_turn_m_s2: lateral(f.search_speed, f.search_clothoid_turns),
+        fast_turn_m_s2: lateral(f.fast_turn_speed, fast),
+        turn_speed_at_margin: speed_at_margin,
         accel_torque_mn_m: torque * 1000.0,
         top_speed_pull_out_mn_m: motor.pull_out(f.fast_top_speed as f64) * 1000.0,
         top_speed_at_margin: top_at_margin,
