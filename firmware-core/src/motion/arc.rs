@@ -6,11 +6,11 @@
 //!   brakes its side of the body from the straight's speed within a few
 //!   steps: at speed its tyre slides (docs/physics.md, "Clothoid turns").
 //! - **Clothoid**: the centre keeps the straight's speed; the outer wheel
-//!   accelerates along the table as the inner one decelerates, one index a
-//!   step each, so the wheels' speeds part at the table's acceleration and
+//!   accelerates along the turn's table as the inner one decelerates, one
+//!   index a step each, so the wheels' speeds part at that table's
+//!   acceleration (over one yaw period, [`crate::Config::turn_accel`]) and
 //!   the curvature grows linearly with the distance driven (a clothoid), is
-//!   held, and falls back the same way. Each tyre then pushes about as hard
-//!   as on a straight ramp of the same table. The clothoids move the turn:
+//!   held, and falls back the same way. The clothoids move the turn:
 //!   it meets its entry and exit lines like an arc of the same radius
 //!   pushed inward by `p = L²/24R` and begun `L/2` earlier (L the
 //!   clothoid's length), so the straights before and after it are
@@ -35,7 +35,7 @@ pub struct TurnLegs {
     pub shorten_um: i32,
 }
 
-/// What a turn is made from.
+/// What a turn is made from ([`crate::Config::turn_geometry`]).
 #[derive(Clone, Copy, Debug)]
 pub struct Geometry {
     /// Radius of the axle midpoint's arc, µm.

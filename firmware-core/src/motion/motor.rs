@@ -36,11 +36,11 @@ pub enum Profile {
         /// Timer counts of a step at the peak.
         count: u32,
     },
-    /// Hold the entry index with the counts scaled: the inner wheel of a
-    /// thesis-style continuous turn. Over the first and last `ramp` steps the scale
-    /// moves linearly between 1 and `num / den` (the wheels' speeds change
-    /// smoothly); in between the inner wheel runs at `den / num` of the
-    /// outer's speed.
+    /// Hold the entry index with the counts scaled: the inner wheel of the
+    /// thesis' continuous turn. Over the first and last `ramp` steps the
+    /// scale moves linearly between 1 and `num / den` (the wheels' speeds
+    /// change smoothly); in between the inner wheel runs at `den / num` of
+    /// the outer's speed.
     Scaled {
         /// Numerator of the full count scale.
         num: u16,
@@ -92,8 +92,9 @@ pub(crate) struct Drive {
 
 impl Drive {
     /// Starts `leg` and returns the timer count to the first step (`table`
-    /// is the turn's for a clothoid turn's leg, else the run's). A turn's leg (on the turn's table) starts from its entry index; the
-    /// leg after it from `hold` again.
+    /// is the turn's for a clothoid turn's leg, else the run's). A turn's
+    /// leg starts from its entry index on the turn's table, and the leg
+    /// after it from `hold` on the run's again.
     pub fn begin(&mut self, leg: Leg, table: &AccelTable, hold: u16) -> u32 {
         self.leg = Some(leg);
         self.remaining = leg.steps;
@@ -330,7 +331,7 @@ pub struct Counts<'t> {
 impl<'t> Counts<'t> {
     /// A motor at rest on the run's `table` (and `turn_table` for
     /// clothoid turns), whose turns are entered at index `hold`.
-    pub fn new(table: &'t AccelTable, turn_table: &'t AccelTable, hold: u16) -> Counts<'t> {
+    fn new(table: &'t AccelTable, turn_table: &'t AccelTable, hold: u16) -> Counts<'t> {
         Counts {
             drive: Drive::default(),
             tables: [table, turn_table],
@@ -338,8 +339,9 @@ impl<'t> Counts<'t> {
         }
     }
 
-    /// A motor already stepping at index `entry` of `table`, as at the end
-    /// of a straight that ended there (a turn entered at that speed).
+    /// A motor already stepping at index `entry` of the run's `table`, as
+    /// at the end of a straight that ended there (a turn entered at that
+    /// speed); `turn_table` times clothoid turns' legs.
     pub fn at_speed(table: &'t AccelTable, turn_table: &'t AccelTable, entry: u16) -> Counts<'t> {
         let mut counts = Counts::new(table, turn_table, entry);
         let straight = Leg {
