@@ -112,8 +112,9 @@ impl Geometry {
     }
 
     /// The clothoid turn from index `entry` of the turn's `table`: the
-    /// wheels part to v·(R ± b)/R along it, hold there at those exact speeds as long as the quarter turn's step
-    /// difference needs, and come back.
+    /// wheels part to v·(R ± b)/R along it, hold there at those exact
+    /// speeds as long as the quarter turn's step difference needs, and
+    /// come back.
     fn clothoid_legs(&self, table: &AccelTable, entry: u16) -> (Leg, Leg, i32) {
         let f = self.timer_hz as u64;
         let speed = |i: u16| f / table.count(i).max(1) as u64;

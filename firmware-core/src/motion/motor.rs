@@ -51,6 +51,14 @@ pub enum Profile {
     },
 }
 
+impl Profile {
+    /// Whether a leg of this profile is timed on the turn's table (a
+    /// clothoid turn's wheel) rather than the run's.
+    pub fn on_turn_table(&self) -> bool {
+        matches!(self, Profile::Turn { .. })
+    }
+}
+
 /// A run of steps in one direction under one profile.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Leg {
@@ -98,7 +106,7 @@ impl Drive {
     pub fn begin(&mut self, leg: Leg, table: &AccelTable, hold: u16) -> u32 {
         self.leg = Some(leg);
         self.remaining = leg.steps;
-        let turning = matches!(leg.profile, Profile::Turn { .. });
+        let turning = leg.profile.on_turn_table();
         if let Profile::Turn { end, .. } = leg.profile
             && self.moving
         {
@@ -359,8 +367,7 @@ impl<'t> Counts<'t> {
     /// The counts of `leg`'s steps, each from the step before it (the
     /// first from the previous leg's last step, or from rest).
     pub fn leg(&mut self, leg: Leg) -> impl Iterator<Item = u32> + '_ {
-        let turn = matches!(leg.profile, Profile::Turn { .. });
-        let table = self.tables[turn as usize];
+        let table = self.tables[leg.profile.on_turn_table() as usize];
         let mut next = Some(self.drive.begin(leg, table, self.hold));
         core::iter::from_fn(move || {
             let c = next?;

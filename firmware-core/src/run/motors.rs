@@ -8,7 +8,7 @@ use super::{Firmware, LOOKAHEAD};
 use crate::board::Board;
 use crate::brain::Outcome;
 use crate::motion::accel::AccelTable;
-use crate::motion::motor::{Motor, Profile};
+use crate::motion::motor::Motor;
 use crate::motion::queue::{Segment, Straight};
 
 impl<'t> Firmware<'t> {
@@ -126,7 +126,7 @@ impl<'t> Firmware<'t> {
                     self.episode = Episode::default();
                 }
                 let (_, turn) = self.cruise();
-                let table = if matches!(seg.legs[m].profile, Profile::Turn { .. }) {
+                let table = if seg.legs[m].profile.on_turn_table() {
                     self.turn_table()
                 } else {
                     self.table()

@@ -466,17 +466,6 @@ pub fn arc_offset(robot: &Robot, profile: &FirmwareParams, turn: TurnOf) -> ArcO
         TurnOf::Search => (cfg.search_speed as f64, cfg.search_accel as f64),
         TurnOf::FastRun => (cfg.fast_turn_speed as f64, cfg.fast_accel as f64),
     };
-    let (half_cell, half_track) = (
-        0.09 - profile.turn_straight_mm / 1000.0,
-        robot.track_mm / 2000.0,
-    );
-    let quarter = |r: f64| (std::f64::consts::FRAC_PI_2 * r / step).round() as usize;
-    let (outer, inner) = (
-        quarter(half_cell + half_track),
-        quarter(half_cell - half_track),
-    );
-    let ramp = (inner / 5).max(1);
-    let scale = (outer - ramp + 1) as f64 / (inner - ramp + 1) as f64;
     let mut left = Vec::new();
     let mut right = Vec::new();
     let n_ramp = (rate * rate / (2.0 * beta)) as usize;
@@ -523,6 +512,19 @@ pub fn arc_offset(robot: &Robot, profile: &FirmwareParams, turn: TurnOf) -> ArcO
             }
         }
     } else {
+        // The thesis' turn as the firmware draws it (`Profile::Scaled`),
+        // timed here at the exact turn speed.
+        let (half_cell, half_track) = (
+            0.09 - profile.turn_straight_mm / 1000.0,
+            robot.track_mm / 2000.0,
+        );
+        let quarter = |r: f64| (std::f64::consts::FRAC_PI_2 * r / step).round() as usize;
+        let (outer, inner) = (
+            quarter(half_cell + half_track),
+            quarter(half_cell - half_track),
+        );
+        let ramp = (inner / 5).max(1);
+        let scale = (outer - ramp + 1) as f64 / (inner - ramp + 1) as f64;
         for _ in 0..outer {
             tl += 1.0 / rate;
             left.push(tl);
