@@ -117,6 +117,8 @@ pub struct Firmware<'t> {
     odometer: u32,
     /// The front wall's edge distance was seen on this straight.
     front_fixed: bool,
+    /// The odometer at the last position fix on this straight.
+    fixed_at: Option<u32>,
     /// Periods the front's edge level was seen on the last 21 mm of the
     /// straight to the cell edge (kept through the lead-in after it).
     edge_seen: u8,
@@ -221,6 +223,7 @@ impl<'t> Firmware<'t> {
             starting: false,
             odometer: 0,
             front_fixed: false,
+            fixed_at: None,
             edge_seen: 0,
             pending: None,
             held: [0; 3],

@@ -110,6 +110,7 @@ impl<'t> Firmware<'t> {
         self.pending = None;
         self.faces = [None; 2];
         self.front_fixed = false;
+        self.fixed_at = None;
         match self.queue.take(m) {
             Some(seg) => {
                 if seg.is(Straight::Stop) {

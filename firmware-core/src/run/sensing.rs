@@ -26,6 +26,14 @@ fn hold(sensor: usize) -> u8 {
     if sensor == 2 { DEBOUNCE } else { 2 * DEBOUNCE }
 }
 
+/// Reads of the front's edge level that confirm its change (the one that
+/// reported it among them), and reads missing it that drop the change.
+const EDGE_READS: u8 = 2;
+
+/// How far, µm, a position fix may move the cell edge within half a cell
+/// of the one before it on the same straight.
+const AGREE_UM: i64 = 8_000;
+
 /// Net posture corrections the receivers may ask for on one straight of a
 /// fast run: 8 steps of difference between the wheels turn the mouse by
 /// 5°. At the fast run's speeds the mouse crosses its line before the
@@ -39,11 +47,11 @@ pub(super) const STEER_MOST: i8 = 8;
 /// [`Episode`] turns back at most that much.
 const OWED_MOST: i32 = 8;
 
-/// Wall readings (at most 32) whose majority gives the walls at a decision:
+/// Wall readings (at most 32) whose vote gives the walls at a decision:
 /// those since the side sensors passed the post into the cell about to be
 /// entered (at 200 steps/s about 80 readings, at 0.5 m/s 27), else the
-/// last 32 at rest. A glint or dropouts shorter than half of them do not
-/// change the map.
+/// last 32 at rest. A glint shorter than 3/8 of them, or dropouts of up
+/// to 5/8, do not change the map (see `read_walls`).
 pub(super) const VOTE: u8 = 32;
 
 /// The posture corrections to one side in the search since the receivers
@@ -98,8 +106,11 @@ pub(super) struct Pending {
     /// What the sensor reports since it changed: a wall seen (side
     /// sensors), [`FRONT_EDGE`] or [`FRONT_NEAR`] (front).
     state: bool,
-    /// Samples it has held.
+    /// Samples it has held (the front's edge level: its reads that saw
+    /// the edge).
     held: u8,
+    /// The front's edge level: its reads that missed the edge since.
+    missed: u8,
     /// Front wall alignment on a stopping straight (else a cell edge).
     stop: bool,
 }
@@ -188,14 +199,17 @@ impl Firmware<'_> {
         }
     }
 
-    /// The walls by the majority of the vote's wall readings (a tie is a
-    /// wall): a receiver that drops out or sees a glint for a moment does
-    /// not change the map.
+    /// The walls from the vote's wall readings: a wall where at least 3/8
+    /// of them saw it. A reading misses a wall (a dropout) far more often
+    /// than it sees one that is not there (a 20 ms glint is 8 of 32), so
+    /// the threshold is below half: at 20 % dropouts a wall at the edge
+    /// of the far level's range, seen in 60 % of its readings, is seen in
+    /// under half.
     pub(super) fn read_walls(&self) -> Walls {
         let wall = |i: usize| {
             let n = self.samples[i].max(1) as u32;
             let window = if n >= 32 { u32::MAX } else { (1u32 << n) - 1 };
-            2 * (self.seen[i] & window).count_ones() >= n
+            8 * (self.seen[i] & window).count_ones() >= 3 * n
         };
         Walls {
             left: wall(0),
@@ -204,18 +218,20 @@ impl Firmware<'_> {
         }
     }
 
-    /// A side wall that ends while the vote runs, and stays ended as long
-    /// as a post's face must, is the post into the cell about to be
+    /// A side wall that ends while the vote runs, and stays ended twice as
+    /// long as a post's face must, is the post into the cell about to be
     /// entered, passed later than the mouse believed: the readings before
     /// it were of the cell it is leaving, so that side's vote starts again
-    /// at the post.
+    /// at the post. Ended for as long as a face (three far reads), it was
+    /// as often three reads lost in a row at 20 % dropouts, and the vote
+    /// restarted a few readings before the decision read the wall open.
     fn restart_on_wall_end(&mut self, fired: [u8; SENSORS]) {
         for (s, k, i) in [(0, 0, 0), (1, 2, 4)] {
             let (ended, since) = &mut self.wall_end[s];
             if fired[i] & 1 != 0 {
                 *since = since.saturating_add(1);
             }
-            if self.voting && *ended && self.held[k] == hold(i) {
+            if self.voting && *ended && self.held[k] == 2 * hold(i) {
                 self.samples[k] = self.samples[k].min(*since);
             }
         }
@@ -403,8 +419,13 @@ impl Firmware<'_> {
             return;
         }
         self.measure_heading(changed);
+        // A post's face fixes the edge a straight ends at: the lead-in of
+        // a turn begins at an edge the side sensors have passed (what they
+        // see change on it is the turn cell's walls, a wall at the edge of
+        // their range flickering), and a brake ends at none.
+        let to_edge = self.both(|s| s.is(Straight::ToEdge));
         for (k, i) in [(0, 0), (2, 4)] {
-            if changed[k] {
+            if changed[k] && to_edge {
                 let edge = if self.state_of(&self.levels, i) {
                     self.cfg.edge_at_wall_start_um
                 } else {
@@ -502,15 +523,45 @@ impl Firmware<'_> {
             odometer: self.odometer,
             state: stop || self.state_of(&self.levels, sensor),
             held: 0,
+            missed: 0,
             stop,
         });
     }
 
     /// Counts a pending change's samples, drops it when its sensor no
     /// longer agrees or its straight has ended, and applies it once it has
-    /// held for [`DEBOUNCE`] samples.
+    /// held for [`DEBOUNCE`] samples (a side sensor's for twice that; the
+    /// front's edge level once [`EDGE_READS`] of its reads saw it).
     pub(super) fn confirm_pending(&mut self) {
         let Some(mut p) = self.pending else { return };
+        if p.sensor == 2 && !p.stop {
+            // The front's edge level is read every other period, and a
+            // read may be lost: a reading that missed it is not the wall
+            // going away. The edge is confirmed by the next read that
+            // sees it, from the first report, and dropped after
+            // EDGE_READS that miss it (or with the straight). Dropped at
+            // the first miss, the edge was next taken where two lost
+            // reads in a row had re-armed it, 10-20 mm late at 20 %
+            // dropouts.
+            if !self.both(|s| s.at_speed()) {
+                self.pending = None;
+                return;
+            }
+            if self.fired_before[2] & FRONT_EDGE != 0 {
+                if self.read[2] & FRONT_EDGE != 0 {
+                    p.held += 1;
+                } else {
+                    p.missed += 1;
+                }
+            }
+            self.pending = None;
+            if p.held >= EDGE_READS {
+                self.apply_fix(p);
+            } else if p.missed < EDGE_READS {
+                self.pending = Some(p);
+            }
+            return;
+        }
         let holds = if p.stop {
             self.levels[2] & FRONT_NEAR != 0 && self.both(|s| s.is(Straight::Stop))
         } else {
@@ -530,6 +581,11 @@ impl Firmware<'_> {
             return;
         }
         self.pending = None;
+        self.apply_fix(p);
+    }
+
+    /// Sets the legs' remaining steps from a confirmed change.
+    fn apply_fix(&mut self, p: Pending) {
         let step = self.cfg.step_nm as i64;
         let moved = self.odometer.wrapping_sub(p.odometer) as i64 * step;
         let left_now = p.distance_um as i64 * 1000 - moved;
@@ -560,6 +616,19 @@ impl Firmware<'_> {
         if left_now <= 0 || error.abs() > most || left_nm + error < 0 {
             return;
         }
+        // A fix within half a cell of the last one on this straight moves
+        // the edge by at most AGREE_UM: the two faces of a post, and a post
+        // and the front wall, agree that well, where a wall at the edge of
+        // a receiver's range flickering between seen and not does not.
+        let half_cell = self.cfg.cell_mm as i64 * 500_000 / step;
+        if self
+            .fixed_at
+            .is_some_and(|at| (self.odometer.wrapping_sub(at) as i64) < half_cell)
+            && error.abs() > AGREE_UM * 1000
+        {
+            return;
+        }
+        self.fixed_at = Some(self.odometer);
         let shift = (error + error.signum() * step / 2) / step;
         self.front_fixed |= p.sensor == 2;
         for d in &mut self.drives {

@@ -91,13 +91,15 @@ fn a_straight_start_drives_half_a_cell_to_the_first_decision() {
 }
 
 #[test]
-fn walls_are_the_majority_of_the_last_thirty_two_readings() {
+fn a_wall_is_seen_in_three_eighths_of_the_last_thirty_two_readings() {
     let tables = Tables::new(&THESIS);
-    for (dropouts, fault) in [(0, false), (16, false), (17, true)] {
+    for (dropouts, fault) in [(0, false), (20, false), (21, true)] {
         let mut fw = corridor_firmware(&tables);
         let mut hw = MockBoard::new(THESIS.timer_hz);
         // The left receiver drops out in `dropouts` of the 32 periods its
-        // far (wall) level is read in (every other one of 64).
+        // far (wall) level is read in (every other one of 64): seen in 12
+        // of them it is a wall, in 11 the start cell has no left wall, a
+        // sensor fault.
         fw.start(&mut hw);
         let mut dropped = 0;
         for _ in 0..64 {
@@ -272,15 +274,27 @@ fn drive_seeing<'t>(
 /// [`drive_seeing`] with the firmware `fw`, and `set_off` applied to it
 /// once it has set off.
 fn drive<'t>(
-    mut fw: Firmware<'t>,
+    fw: Firmware<'t>,
     set_off: impl FnOnce(&mut Firmware),
     seen: impl Fn(i64) -> [u8; SENSORS],
+    done: impl Fn(&Firmware, &MockBoard) -> bool,
+) -> (Firmware<'t>, MockBoard) {
+    let detect = |step, hw: &MockBoard| hw.detect(seen(step));
+    drive_detecting(fw, set_off, detect, done)
+}
+
+/// [`drive`] with what the receivers detect in each period, from the
+/// left-motor step and the board (the settings asked for).
+fn drive_detecting<'t>(
+    mut fw: Firmware<'t>,
+    set_off: impl FnOnce(&mut Firmware),
+    mut detect: impl FnMut(i64, &MockBoard) -> [bool; SENSORS],
     done: impl Fn(&Firmware, &MockBoard) -> bool,
 ) -> (Firmware<'t>, MockBoard) {
     let mut hw = MockBoard::new(THESIS.timer_hz);
     fw.start(&mut hw);
     for _ in 0..64 {
-        let detected = hw.detect(seen(0));
+        let detected = detect(0, &hw);
         fw.on_sensors(detected, &mut hw);
     }
     fw.poll(&mut hw);
@@ -292,7 +306,7 @@ fn drive<'t>(
             return (fw, hw);
         }
         for _ in 0..2 {
-            let detected = hw.detect(seen(hw.steps[0]));
+            let detected = detect(hw.steps[0], &hw);
             fw.on_sensors(detected, &mut hw);
         }
         fw.poll(&mut hw);
@@ -421,6 +435,17 @@ fn a_side_wall_that_ends_while_the_vote_runs_is_the_post_of_a_late_mouse() {
         }),
         Side::Wall
     );
+    // Nor is one missing for the last two steps (eight periods, four of
+    // its far level) up to the decision: three far reads lost in a row
+    // are one period in 125 at 20 % dropouts.
+    assert_eq!(
+        right_side(&|step| Walls {
+            left: true,
+            front: false,
+            right: !(105..108).contains(&step),
+        }),
+        Side::Wall
+    );
 }
 
 #[test]
@@ -429,14 +454,15 @@ fn a_late_mouse_is_put_back_on_its_line_by_the_front_wall_after_the_decision_and
     // The first decision, entering (0, 1), reads a front wall and an open
     // right side: a continuous right turn. The front receiver's edge
     // level, 16 mm (20 steps) before the cell edge at step 115 when on
-    // time, comes at the steps `edge` gives; the left wheel's steps when
-    // the arc begins are returned.
-    let arc_start = |edge: &dyn Fn(i64) -> bool| {
+    // time, comes at the steps `edge` gives; the right wall ends at the
+    // post into (0, 1), at step 65 on time, at `post`. The left wheel's
+    // steps when the arc begins are returned.
+    let arc_start_after = |post: i64, edge: &dyn Fn(i64) -> bool| {
         let seen = |step: i64| {
             let walls = Walls {
                 left: true,
                 front: step >= 40,
-                right: step < 65,
+                right: step < post,
             };
             let mut c = codes(walls);
             if edge(step) {
@@ -453,13 +479,20 @@ fn a_late_mouse_is_put_back_on_its_line_by_the_front_wall_after_the_decision_and
         );
         hw.steps[0]
     };
+    let arc_start = |edge: &dyn Fn(i64) -> bool| arc_start_after(65, edge);
     let on_time = arc_start(&|step| step >= 95);
     // The lead-in is 25 mm, 32 steps, after the edge.
     assert!((145..=149).contains(&on_time), "{on_time}");
-    // 12 steps late: the level comes after the decision (LOOKAHEAD steps
-    // before the edge), on the straight still.
-    let late = arc_start(&|step| step >= 107) - on_time;
+    // 12 steps late: the post is passed late, and the level comes after
+    // the decision (LOOKAHEAD steps before the edge), on the straight
+    // still: the arc begins 12 steps later.
+    let late = arc_start_after(77, &|step| step >= 107) - on_time;
     assert!((11..=13).contains(&late), "{late}");
+    // The same level after a post passed on time disagrees with the post's
+    // fix on the same straight by 9 mm: it is not taken (a wall at the
+    // edge of a receiver's range flickering fakes fixes like it).
+    let against_post = arc_start(&|step| step >= 107) - on_time;
+    assert!((-1..=1).contains(&against_post), "{against_post}");
     // 30 steps late: it comes on the lead-in, which it lengthens.
     let later = arc_start(&|step| step >= 125) - on_time;
     assert!((29..=31).contains(&later), "{later}");
@@ -470,6 +503,83 @@ fn a_late_mouse_is_put_back_on_its_line_by_the_front_wall_after_the_decision_and
     // the lead-in is no fix.
     let again = arc_start(&|step| step >= 95 && !(100..124).contains(&step)) - on_time;
     assert_eq!(again, 0);
+}
+
+/// The left wheel's steps when the first arc begins, entering (0, 1) as
+/// in the late mouse's test with the post passed on time, where `detect`
+/// changes what the receivers detect in each period (the left-motor step,
+/// the front's setting, what they would detect).
+fn arc_start_detecting(
+    cfg: Config,
+    detect: impl Fn(i64, u8, [bool; SENSORS]) -> [bool; SENSORS],
+    left: impl Fn(i64) -> bool,
+) -> i64 {
+    let tables = Tables::new(&cfg);
+    let seen = |step: i64| {
+        let walls = Walls {
+            left: left(step),
+            front: step >= 40,
+            right: step < 65,
+        };
+        codes(walls)
+    };
+    let (fw, hw) = drive_detecting(
+        corridor_firmware_of(cfg, &tables),
+        |_| {},
+        |step, hw: &MockBoard| detect(step, hw.settings[2], hw.detect(seen(step))),
+        |fw, hw| fw.current[0].is_some_and(|s| s.straight.is_none()) || hw.steps[0] > 400,
+    );
+    assert!(
+        fw.current[0].is_some_and(|s| s.straight.is_none()),
+        "no arc"
+    );
+    hw.steps[0]
+}
+
+#[test]
+fn a_front_edge_read_lost_while_it_is_confirmed_still_fixes_the_edge_where_it_was_first_seen() {
+    // A mouse 30 steps late: the front's edge level first comes on the
+    // lead-in, at step 125 (see the late mouse's test), and lengthens it.
+    // Its second read is lost (a dropout). Dropped at that miss, the level
+    // seen again was no change (its loss had not held), and the edge went
+    // unfixed; it is confirmed by the next read that sees it instead.
+    let edge_from = |lose: u32| {
+        let reads = core::cell::Cell::new(0u32);
+        arc_start_detecting(
+            THESIS,
+            |step, setting, mut detected| {
+                if step >= 125 && setting == 1 {
+                    reads.set(reads.get() + 1);
+                    detected[2] = reads.get() != lose;
+                }
+                detected
+            },
+            |_| true,
+        )
+    };
+    let seen_at_once = edge_from(0);
+    assert_eq!(edge_from(2), seen_at_once);
+    // The fix is timed from the first read: one lost read of it (half a
+    // step at this speed) moves the arc by at most a step.
+    let first_lost = edge_from(1) - seen_at_once;
+    assert!((0..=1).contains(&first_lost), "{first_lost}");
+}
+
+#[test]
+fn a_side_wall_changing_on_a_turns_lead_in_does_not_move_the_arc() {
+    // The lead-in (here 40 mm, 51 steps) begins at the cell edge (step
+    // 115), past the post the side receivers fix the edge on; what they
+    // see change on it is the turn cell's wall (here the left one ends at
+    // step 125, or flickers at the edge of the receiver's range), no post
+    // of the edge. Taken for one, a face 39 mm ahead at the lead-in's end
+    // (32 mm on) moved the arc 9 steps later.
+    let cfg = Config {
+        turn_straight_um: 40_000,
+        ..THESIS
+    };
+    let no_change = arc_start_detecting(cfg, |_, _, d| d, |_| true);
+    let ends = arc_start_detecting(cfg, |_, _, d| d, |step| step < 125);
+    assert_eq!(ends, no_change);
 }
 
 #[test]
