@@ -393,12 +393,13 @@ impl Firmware<'_> {
         done
     }
 
-    /// On a straight, a side sensor that starts or stops seeing a wall is
-    /// at a post's face, and a front sensor that first reports
-    /// [`FRONT_EDGE`] is a known distance from the wall: the distance to
-    /// the next cell edge is then known. Once the change has held for
-    /// [`DEBOUNCE`] samples, the legs' remaining steps are set to it
-    /// (within 15 mm), less the steps made meanwhile.
+    /// On a straight to a cell edge, a side sensor that starts or stops
+    /// seeing a wall is at a post's face, and on it or a turn's lead-in a
+    /// front sensor that first reports [`FRONT_EDGE`] is a known distance
+    /// from the wall: the distance to the next cell edge is then known.
+    /// Once the change is confirmed (`confirm_pending`), the legs'
+    /// remaining steps are set to it (within 15 mm, and within
+    /// [`AGREE_UM`] of a fix just before), less the steps made meanwhile.
     pub(super) fn align_on_wall_edges(&mut self) {
         let mut changed = [false; 3];
         for (k, &i) in [0, 2, 4].iter().enumerate() {
