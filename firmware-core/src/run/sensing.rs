@@ -222,9 +222,10 @@ impl Firmware<'_> {
     /// long as a post's face must, is the post into the cell about to be
     /// entered, passed later than the mouse believed: the readings before
     /// it were of the cell it is leaving, so that side's vote starts again
-    /// at the post. Ended for as long as a face (three far reads), it was
-    /// as often three reads lost in a row at 20 % dropouts, and the vote
-    /// restarted a few readings before the decision read the wall open.
+    /// at the post. Ended for as long as a face (three far reads), it may
+    /// be three reads lost in a row (one period in 125 at 20 % dropouts),
+    /// and a vote restarted by them a few readings before the decision
+    /// read the wall open.
     fn restart_on_wall_end(&mut self, fired: [u8; SENSORS]) {
         for (s, k, i) in [(0, 0, 0), (1, 2, 4)] {
             let (ended, since) = &mut self.wall_end[s];
@@ -542,8 +543,8 @@ impl Firmware<'_> {
             // sees it, from the first report, and dropped after
             // EDGE_READS that miss it (or with the straight). Dropped at
             // the first miss, the edge was next taken where two lost
-            // reads in a row had re-armed it, 10-20 mm late at 20 %
-            // dropouts.
+            // reads in a row had re-armed it: at 20 % dropouts up to
+            // 11 mm late (`uk1991f`).
             if !self.both(|s| s.at_speed()) {
                 self.pending = None;
                 return;

@@ -450,34 +450,12 @@ fn a_side_wall_that_ends_while_the_vote_runs_is_the_post_of_a_late_mouse() {
 
 #[test]
 fn a_late_mouse_is_put_back_on_its_line_by_the_front_wall_after_the_decision_and_on_the_lead_in() {
-    let tables = Tables::new(&THESIS);
-    // The first decision, entering (0, 1), reads a front wall and an open
-    // right side: a continuous right turn. The front receiver's edge
-    // level, 16 mm (20 steps) before the cell edge at step 115 when on
-    // time, comes at the steps `edge` gives; the right wall ends at the
-    // post into (0, 1), at step 65 on time, at `post`. The left wheel's
-    // steps when the arc begins are returned.
+    // The front receiver's edge level, 16 mm (20 steps) before the cell
+    // edge at step 115 when on time, comes at the steps `edge` gives; the
+    // right wall ends at the post into (0, 1), at step 65 on time, at
+    // `post` (see `first_arc_start`).
     let arc_start_after = |post: i64, edge: &dyn Fn(i64) -> bool| {
-        let seen = |step: i64| {
-            let walls = Walls {
-                left: true,
-                front: step >= 40,
-                right: step < post,
-            };
-            let mut c = codes(walls);
-            if edge(step) {
-                c[2] |= crate::board::FRONT_EDGE;
-            }
-            c
-        };
-        let (fw, hw) = drive_seeing(&tables, seen, |fw, hw| {
-            fw.current[0].is_some_and(|s| s.straight.is_none()) || hw.steps[0] > 400
-        });
-        assert!(
-            fw.current[0].is_some_and(|s| s.straight.is_none()),
-            "no arc"
-        );
-        hw.steps[0]
+        first_arc_start(THESIS, turn_walls(post, i64::MAX), edge, |_, _, d| d)
     };
     let arc_start = |edge: &dyn Fn(i64) -> bool| arc_start_after(65, edge);
     let on_time = arc_start(&|step| step >= 95);
@@ -505,23 +483,37 @@ fn a_late_mouse_is_put_back_on_its_line_by_the_front_wall_after_the_decision_and
     assert_eq!(again, 0);
 }
 
-/// The left wheel's steps when the first arc begins, entering (0, 1) as
-/// in the late mouse's test with the post passed on time, where `detect`
-/// changes what the receivers detect in each period (the left-motor step,
-/// the front's setting, what they would detect).
-fn arc_start_detecting(
+/// The walls of the first straight and the cell it enters, (0, 1): a
+/// front wall (seen from step 40), the right wall ending at the post into
+/// (0, 1) at step `post` (65 for a mouse on time), the left one at step
+/// `left_ends`.
+fn turn_walls(post: i64, left_ends: i64) -> impl Fn(i64) -> Walls {
+    move |step| Walls {
+        left: step < left_ends,
+        front: step >= 40,
+        right: step < post,
+    }
+}
+
+/// The left wheel's steps when the first arc begins: the first decision,
+/// entering (0, 1), reads a front wall and an open right side, a
+/// continuous right turn. The receivers see `walls`, and the front's edge
+/// level at the steps `edge` gives; `detect` then changes what they
+/// detect in each period (from the left-motor step, the front's setting
+/// and what they would detect).
+fn first_arc_start(
     cfg: Config,
+    walls: impl Fn(i64) -> Walls,
+    edge: impl Fn(i64) -> bool,
     detect: impl Fn(i64, u8, [bool; SENSORS]) -> [bool; SENSORS],
-    left: impl Fn(i64) -> bool,
 ) -> i64 {
     let tables = Tables::new(&cfg);
     let seen = |step: i64| {
-        let walls = Walls {
-            left: left(step),
-            front: step >= 40,
-            right: step < 65,
-        };
-        codes(walls)
+        let mut c = codes(walls(step));
+        if edge(step) {
+            c[2] |= crate::board::FRONT_EDGE;
+        }
+        c
     };
     let (fw, hw) = drive_detecting(
         corridor_firmware_of(cfg, &tables),
@@ -545,8 +537,10 @@ fn a_front_edge_read_lost_while_it_is_confirmed_still_fixes_the_edge_where_it_wa
     // unfixed; it is confirmed by the next read that sees it instead.
     let edge_from = |lose: u32| {
         let reads = core::cell::Cell::new(0u32);
-        arc_start_detecting(
+        first_arc_start(
             THESIS,
+            turn_walls(65, i64::MAX),
+            |_| false,
             |step, setting, mut detected| {
                 if step >= 125 && setting == 1 {
                     reads.set(reads.get() + 1);
@@ -554,7 +548,6 @@ fn a_front_edge_read_lost_while_it_is_confirmed_still_fixes_the_edge_where_it_wa
                 }
                 detected
             },
-            |_| true,
         )
     };
     let seen_at_once = edge_from(0);
@@ -577,8 +570,8 @@ fn a_side_wall_changing_on_a_turns_lead_in_does_not_move_the_arc() {
         turn_straight_um: 40_000,
         ..THESIS
     };
-    let no_change = arc_start_detecting(cfg, |_, _, d| d, |_| true);
-    let ends = arc_start_detecting(cfg, |_, _, d| d, |step| step < 125);
+    let no_change = first_arc_start(cfg, turn_walls(65, i64::MAX), |_| false, |_, _, d| d);
+    let ends = first_arc_start(cfg, turn_walls(65, 125), |_| false, |_, _, d| d);
     assert_eq!(ends, no_change);
 }
 
