@@ -35,9 +35,10 @@
 //! receiver is bit `k` of its code in table 4.2 ([`SIDE_FAR`] is the side
 //! receivers' setting 0, the near bit of [`SIDE_NEAR`] their setting 1;
 //! [`DIAG_CLOSE`] the diagonals' only one; [`FRONT_WALL`], [`FRONT_EDGE`],
-//! [`FRONT_NEAR`] the front's 0, 1, 2). [`crate::Firmware::on_sensors`]
-//! takes, in [`SENSORS`] order, whether each receiver detected at the
-//! setting the firmware asked for in that period; a full scan of a
+//! [`FRONT_EDGE_FAST`], [`FRONT_NEAR`] the front's 0, 1, 2, 3).
+//! [`crate::Firmware::on_sensors`] takes, in [`SENSORS`] order, whether
+//! each receiver detected at the setting the firmware asked for in that
+//! period; a full scan of a
 //! receiver's levels takes as many periods as it has settings, and the
 //! firmware chooses the schedule. The interrupts must not preempt each
 //! other (one priority level, as on the thesis board), and the main loop
@@ -69,12 +70,18 @@ pub const DIAG_CLOSE: u8 = 0x01;
 pub const FRONT_WALL: u8 = 0x01;
 
 /// Front sensor bit (the twin's addition to table 4.2): the wall ahead is
-/// as near as it is just before the edge of the cell it closes.
+/// as near as it is before the edge of the cell it closes, on the
+/// straight the search's turns leave there.
 pub const FRONT_EDGE: u8 = 0x02;
+
+/// Front sensor bit (the twin's addition to table 4.2): the wall ahead is
+/// as near as it is just before the edge of the cell it closes, on the
+/// shorter straight a fast run's clothoid turns leave there.
+pub const FRONT_EDGE_FAST: u8 = 0x04;
 
 /// Front sensor bit (the twin's addition to table 4.2): the wall is at the
 /// alignment distance.
-pub const FRONT_NEAR: u8 = 0x04;
+pub const FRONT_NEAR: u8 = 0x08;
 
 /// What the board does for the firmware.
 pub trait Board {

@@ -62,6 +62,8 @@ pub struct Config {
     /// Axle to the next cell edge when the front sensor first reports
     /// [`FRONT_EDGE`], µm.
     pub edge_at_front_um: u32,
+    /// The same for [`FRONT_EDGE_FAST`], the edge level fast runs read.
+    pub fast_edge_at_front_um: u32,
     /// Axle to the next cell edge when a side sensor (U1, U5) stops seeing
     /// a wall (the far face of a post), µm.
     pub edge_at_wall_end_um: u32,

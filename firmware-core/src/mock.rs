@@ -38,6 +38,7 @@ pub const THESIS: Config = Config {
     fast_continuous_turns: true,
     align_um: 31_000,
     edge_at_front_um: 16_000,
+    fast_edge_at_front_um: 8_000,
     edge_at_wall_end_um: 39_000,
     edge_at_wall_start_um: 51_000,
     posture_gap: 12,

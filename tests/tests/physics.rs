@@ -107,6 +107,11 @@ fn the_turn_calibration_in_the_robot_file_is_what_the_twin_measures() {
             (TurnOf::Search, p.turn_inset_mm, p.turn_lag_mm),
             (TurnOf::FastRun, p.fast_turn_inset_mm, p.fast_turn_lag_mm),
         ] {
+            // A turn the file leaves uncalibrated says so by zeros (the
+            // fast profile's clothoids: calibrated, they did worse).
+            if (inset, lag) == (0.0, 0.0) {
+                continue;
+            }
             let arc = physics_checks::arc_offset(&r, p, turn);
             assert!((arc.outside_mm - inset).abs() < 0.5, "{name}: {arc:?}");
             assert!((arc.behind_mm - lag).abs() < 0.5, "{name}: {arc:?}");

@@ -6,7 +6,8 @@
 use super::Firmware;
 use crate::board::Board;
 use crate::board::{
-    DIAG_CLOSE, FRONT_EDGE, FRONT_NEAR, FRONT_WALL, SENSORS, SIDE_FAR, SIDE_NEAR, SIDE_NONE,
+    DIAG_CLOSE, FRONT_EDGE, FRONT_EDGE_FAST, FRONT_NEAR, FRONT_WALL, SENSORS, SIDE_FAR, SIDE_NEAR,
+    SIDE_NONE,
 };
 use crate::brain::Walls;
 use crate::motion::motor::Motor;
@@ -54,8 +55,8 @@ const OWED_MOST: i32 = 8;
 /// to 5/8, do not change the map (see `read_walls`).
 pub(super) const VOTE: u8 = 32;
 
-/// The posture corrections to one side in the search since the receivers
-/// said the mouse had left its line, over the distance since.
+/// The posture corrections to one side since the receivers said the mouse
+/// had left its line, over the distance since.
 ///
 /// Back over the same edge of its band, the mouse has moved as far across
 /// one way as the other, so its heading when it left was minus the mean of
@@ -63,11 +64,12 @@ pub(super) const VOTE: u8 = 32;
 /// its heading now is the corrections' excess over that mean. The thesis'
 /// rule keeps it, and it carries the mouse across to the other side (a
 /// correction is a step, 0.6°; a cell of them, 12°): the firmware turns
-/// it back. Not in fast runs, where [`STEER_MOST`] bounds the heading
-/// instead: with the turn back there too (in a first form, on the line
-/// after 3 periods), 408 of the 415 classic mazes ended cleanly against
-/// 412 before it, and 212 clean runs went over the lateral grip margin
-/// against 24.
+/// it back, in fast runs too since they turn in clothoids (session 16):
+/// a straight's heading is carried through the staircase after it, and
+/// with the turn back 414 of the 415 classic mazes ended cleanly against
+/// 412 (a first form in session 10, with the thesis' turns and the codes
+/// as read, gave 408 against 412). [`STEER_MOST`] still bounds a fast
+/// straight's corrections.
 #[derive(Clone, Copy, Default)]
 pub(super) struct Episode {
     /// The side the corrections steer to (+ right), 0 when none.
@@ -104,7 +106,7 @@ pub(super) struct Pending {
     /// The odometer when it changed.
     odometer: u32,
     /// What the sensor reports since it changed: a wall seen (side
-    /// sensors), [`FRONT_EDGE`] or [`FRONT_NEAR`] (front).
+    /// sensors), the run's edge level or [`FRONT_NEAR`] (front).
     state: bool,
     /// Samples it has held (the front's edge level: its reads that saw
     /// the edge).
@@ -123,7 +125,7 @@ impl Firmware<'_> {
     /// Ends by asking for the next period's settings.
     pub fn on_sensors<B: Board>(&mut self, detected: [bool; SENSORS], hw: &mut B) {
         let mut levels = [0u8; SENSORS];
-        // The codes as the search's posture reads them: a level read in
+        // The codes as the posture reads them: a level read in
         // this period or the last, detected in either of its last two
         // reads.
         let mut steady = [0u8; SENSORS];
@@ -168,16 +170,27 @@ impl Firmware<'_> {
     /// The settings for the next period: the side receivers alternate
     /// their far and near levels (the posture needs both, the vote the
     /// far one), the diagonals have one, the front alternates its wall
-    /// level with its edge level, or on a straight that stops on the front
-    /// wall with its near level (the stop is timed by it).
+    /// level with this run's edge level, or on a straight that stops on
+    /// the front wall with its near level (the stop is timed by it).
     fn schedule(&self) -> [u8; SENSORS] {
         let k = self.periods & 1;
         let front = match (k, self.both(|s| s.is(Straight::Stop))) {
             (0, _) => 0,
-            (_, true) => 2,
-            (_, false) => 1,
+            (_, true) => 3,
+            (_, false) => self.front_edge().1,
         };
         [k, 0, front, 0, k]
+    }
+
+    /// The front's edge level this run reads, where its turns leave a
+    /// straight before a cell edge: its code bit, its setting, and the
+    /// axle's distance to the edge when it first reports.
+    fn front_edge(&self) -> (u8, u8, u32) {
+        if self.fast_table {
+            (FRONT_EDGE_FAST, 2, self.cfg.fast_edge_at_front_um)
+        } else {
+            (FRONT_EDGE, 1, self.cfg.edge_at_front_um)
+        }
     }
 
     /// Whether the wall sensors see the cell about to be entered: at
@@ -242,8 +255,8 @@ impl Firmware<'_> {
     /// ignored; with both side walls the diagonals say which is too close;
     /// with one side wall that side's sensor alone says "too far". One
     /// motor then falls a step behind (the thesis skips the step; here it
-    /// is dropped gently, at speed in two halves where they fit). The
-    /// search reads the `steady` codes, a fast run the codes as read.
+    /// is dropped gently, at speed in two halves where they fit). It reads
+    /// the `steady` codes.
     pub(super) fn correct_posture(&mut self, steady: [u8; SENSORS]) {
         // A fast run's stop on the front wall is a straight too: its
         // last, into the goal, may be many cells long (the search's stops
@@ -252,12 +265,12 @@ impl Firmware<'_> {
         if !stop && !self.both(|s| s.at_speed()) {
             return;
         }
-        // The search reads its receivers steady: a burst lost hides no
+        // Both runs read the receivers steady: a burst lost hides no
         // level, where a near level lost would read "too far" and steer
-        // the mouse off its line. A fast run reads them as they come: it
-        // must see "too far" at once (docs/faults.md, "Dropouts in the
-        // search").
-        let [l, dl, f, dr, r] = if self.fast_table { self.levels } else { steady };
+        // the mouse off its line (docs/faults.md, "Dropouts in the
+        // search"; in fast runs since session 16, docs/physics.md,
+        // "Clothoid fast runs").
+        let [l, dl, f, dr, r] = steady;
         // The diagonals see a front wall only once it is near (at the last
         // part of the cell that it closes). A stop reads the front's wall
         // level, not its edge level: there the diagonals are ignored once
@@ -265,7 +278,7 @@ impl Firmware<'_> {
         let diagonals = if stop {
             f & FRONT_WALL == 0
         } else {
-            f & FRONT_EDGE == 0
+            f & self.front_edge().0 == 0
         };
         // Too close to a wall, the side sensor sees it near as well: a
         // diagonal that says "close" alone is not believed (a stuck
@@ -286,10 +299,8 @@ impl Firmware<'_> {
         } else {
             self.request = (want, 1);
         }
-        if !self.fast_table {
-            let in_band = !steer_left && !steer_right && (l != SIDE_NONE || r != SIDE_NONE);
-            self.follow_episode(in_band);
-        }
+        let in_band = !steer_left && !steer_right && (l != SIDE_NONE || r != SIDE_NONE);
+        self.follow_episode(in_band);
         if self.since_correction < self.cfg.posture_gap {
             return;
         }
@@ -396,7 +407,8 @@ impl Firmware<'_> {
 
     /// On a straight to a cell edge, a side sensor that starts or stops
     /// seeing a wall is at a post's face, and on it or a turn's lead-in a
-    /// front sensor that first reports [`FRONT_EDGE`] is a known distance
+    /// front sensor that first reports its edge level ([`FRONT_EDGE`], in
+    /// fast runs [`FRONT_EDGE_FAST`]) is a known distance
     /// from the wall: the distance to the next cell edge is then known.
     /// Once the change is confirmed (`confirm_pending`), the legs'
     /// remaining steps are set to it (within 15 mm, and within
@@ -447,13 +459,13 @@ impl Firmware<'_> {
         let fixes =
             self.both(|s| s.is(Straight::ToEdge)) || self.both(|s| s.is(Straight::LeadIn)) && !seen;
         if changed[1] && front && fixes && !self.front_fixed {
-            self.watch(2, self.cfg.edge_at_front_um, false);
+            self.watch(2, self.front_edge().2, false);
         }
         // Seen where it would be for a mouse on time, and for more than a
         // flicker (whether it held or not, as dropouts break it), the
         // level seen again on the lead-in is not at its distance.
         if front && self.both(|s| s.is(Straight::ToEdge)) {
-            let near_nm = (self.cfg.edge_at_front_um as u64 + 5_000) * 1000;
+            let near_nm = (self.front_edge().2 as u64 + 5_000) * 1000;
             if self.drives[0].remaining() as u64 * self.cfg.step_nm as u64 <= near_nm {
                 self.edge_seen = self.edge_seen.saturating_add(1);
             }
@@ -507,10 +519,10 @@ impl Firmware<'_> {
     }
 
     /// What a sensor's code says for alignment: a wall seen (side
-    /// sensors), [`FRONT_EDGE`] (front).
+    /// sensors), this run's edge level (front).
     pub(super) fn state_of(&self, codes: &[u8; SENSORS], sensor: usize) -> bool {
         if sensor == 2 {
-            codes[2] & FRONT_EDGE != 0
+            codes[2] & self.front_edge().0 != 0
         } else {
             codes[sensor] != SIDE_NONE
         }
@@ -549,8 +561,9 @@ impl Firmware<'_> {
                 self.pending = None;
                 return;
             }
-            if self.fired_before[2] & FRONT_EDGE != 0 {
-                if self.read[2] & FRONT_EDGE != 0 {
+            let edge = self.front_edge().0;
+            if self.fired_before[2] & edge != 0 {
+                if self.read[2] & edge != 0 {
                     p.held += 1;
                 } else {
                     p.missed += 1;

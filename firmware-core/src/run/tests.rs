@@ -606,6 +606,20 @@ fn in_a_fast_run_the_receivers_turn_the_mouse_by_at_most_five_degrees_on_a_strai
     assert!(second > 2 * STEER_MOST as i64, "{second}");
 }
 
+/// The receivers of a mouse far from the left wall (the right side open
+/// after the start) from step 10 to 150, then reading `back` on the left.
+fn out_and_back(back: u8) -> impl Fn(i64) -> [u8; SENSORS] {
+    move |step| {
+        let right = if step < 10 { SIDE_NEAR } else { SIDE_NONE };
+        let left = match step {
+            ..10 => SIDE_NEAR,
+            10..150 => SIDE_FAR,
+            _ => back,
+        };
+        [left, 0, 0, 0, right]
+    }
+}
+
 #[test]
 fn back_on_its_line_the_mouse_turns_back_what_its_corrections_turned_it_by_beyond_their_mean() {
     // Far from the left wall (the right side open after the start) from
@@ -619,20 +633,9 @@ fn back_on_its_line_the_mouse_turns_back_what_its_corrections_turned_it_by_beyon
     // nothing of the line: the heading is kept, with one correction more
     // (the search reads its receivers steady, so "too far" outlasts the
     // wall by two reads of its far level).
-    let seen = |back: u8| {
-        move |step: i64| {
-            let right = if step < 10 { SIDE_NEAR } else { SIDE_NONE };
-            let left = match step {
-                ..10 => SIDE_NEAR,
-                10..150 => SIDE_FAR,
-                _ => back,
-            };
-            [left, 0, 0, 0, right]
-        }
-    };
     let tables = Tables::new(&THESIS);
     let steered_at = |back: u8, step: i64| {
-        let (_, hw) = drive_seeing(&tables, seen(back), |_, hw| {
+        let (_, hw) = drive_seeing(&tables, out_and_back(back), |_, hw| {
             between_steps(hw) && hw.steps[0] >= step
         });
         hw.steps[1] - hw.steps[0]
@@ -643,19 +646,20 @@ fn back_on_its_line_the_mouse_turns_back_what_its_corrections_turned_it_by_beyon
 }
 
 #[test]
-fn the_search_is_not_steered_off_its_line_by_near_bursts_lost_in_pairs() {
-    // Centred in a corridor, the left receiver loses two near bursts in a
-    // row (four periods) in every sixteen: read as they come, that is
-    // "too far from the left wall" for four periods, past the debounce.
+fn no_run_is_steered_off_its_line_by_near_bursts_lost_in_pairs() {
+    // Centred in a corridor, the left receiver loses `lost` near bursts in
+    // a row (twice as many periods) in every eight: two read as they come
+    // are "too far from the left wall" for four periods, past the
+    // debounce.
     let cfg = FAST_AT_SEARCH_SPEEDS;
     let tables = Tables::new(&cfg);
-    let steered = |fast: bool| {
+    let steered = |fast: bool, lost: u32| {
         let periods = core::cell::Cell::new(0u32);
         let seen = |_| {
             let n = periods.get();
             periods.set(n + 1);
             let mut c = codes(CORRIDOR);
-            if n % 16 < 4 {
+            if n % 16 < 2 * lost {
                 c[0] = SIDE_FAR;
             }
             c
@@ -669,9 +673,64 @@ fn the_search_is_not_steered_off_its_line_by_near_bursts_lost_in_pairs() {
         );
         hw.steps[1] - hw.steps[0]
     };
-    // A fast run reads them as they come, and is steered left.
-    assert!(steered(true) > 0, "{}", steered(true));
-    // The search reads them steady: a level counts while either of its
-    // last two reads saw it.
-    assert_eq!(steered(false), 0);
+    // Both runs read them steady: a level counts while either of its last
+    // two reads saw it.
+    assert_eq!(steered(false, 2), 0);
+    assert_eq!(steered(true, 2), 0);
+    // Four lost in a row read "too far" even so, and steer the mouse left.
+    assert!(steered(true, 4) > 0);
+    assert!(steered(false, 4) > 0);
+}
+
+#[test]
+fn a_fast_run_reads_the_front_edge_level_nearer_the_edge() {
+    // The front alternates its wall level with an edge level: the search
+    // the one 16 mm before the edge (its turns' 25 mm straights), a fast
+    // run the one 8 mm before it (its clothoids' shorter ones).
+    let cfg = FAST_AT_SEARCH_SPEEDS;
+    let tables = Tables::new(&cfg);
+    let asked = |fast: bool| {
+        let front = core::cell::Cell::new(0u8);
+        let set_off = |fw: &mut Firmware| fw.fast_table = fast;
+        drive_detecting(
+            corridor_firmware_of(cfg, &tables),
+            set_off,
+            |step, hw| {
+                if step > 0 {
+                    front.set(front.get() | 1 << hw.settings[2]);
+                }
+                hw.detect(codes(CORRIDOR))
+            },
+            |_, hw| between_steps(hw) && hw.steps[0] >= 100,
+        );
+        front.get()
+    };
+    assert_eq!(asked(false), 1 << 0 | 1 << 1);
+    assert_eq!(asked(true), 1 << 0 | 1 << 2);
+}
+
+#[test]
+fn a_fast_run_too_turns_back_what_its_corrections_turned_it_by_beyond_their_mean() {
+    // As the search does (`back_on_its_line_the_mouse_turns_back_…`),
+    // with the fast run's table at search speeds: far from the left wall
+    // from step 10 to 150, then on its line. Back on it, the mouse turns back the corrections' excess
+    // over their mean; a wall that ends instead keeps the heading.
+    let cfg = FAST_AT_SEARCH_SPEEDS;
+    let tables = Tables::new(&cfg);
+    let steered_at = |back: u8, step: i64| {
+        let set_off = |fw: &mut Firmware| fw.fast_table = true;
+        let (_, hw) = drive(
+            corridor_firmware_of(cfg, &tables),
+            set_off,
+            out_and_back(back),
+            |_, hw| between_steps(hw) && hw.steps[0] >= step,
+        );
+        hw.steps[1] - hw.steps[0]
+    };
+    // 10 corrections out, 5 on average: 5 turned back (without the turn
+    // back, as before session 16, a fast run was at 11 by step 330, as it
+    // is when the wall ends).
+    assert_eq!(steered_at(SIDE_NEAR, 150), 10);
+    assert_eq!(steered_at(SIDE_NEAR, 330), 5);
+    assert_eq!(steered_at(SIDE_NONE, 330), 11);
 }

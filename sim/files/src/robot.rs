@@ -240,9 +240,10 @@ impl Robot {
     ) -> firmware_core::Config {
         let front = &self.ir.sensors[2].thresholds_mm;
         let stop = self.front_stop_mm(cell_mm as f64, wall_mm);
-        let align_mm = (front[2] - stop).max(0.0);
+        let align_mm = (front[3] - stop).max(0.0);
         // At a cell's entry edge the front wall closing it is a cell away.
-        let edge_mm = (front[1] - (stop + cell_mm as f64 / 2.0)).max(0.0);
+        let edge =
+            |level: f64| ((level - (stop + cell_mm as f64 / 2.0)).max(0.0) * 1000.0).round() as u32;
         // The side sensors (U1, U5) look square across: a post's faces are
         // half a wall either side of the cell edge.
         let side_ahead = self.ir.sensors[0].at_mm.0;
@@ -267,7 +268,8 @@ impl Robot {
             search_continuous_turns: f.search_continuous_turns,
             fast_continuous_turns: f.fast_continuous_turns,
             align_um: (align_mm * 1000.0).round() as u32,
-            edge_at_front_um: (edge_mm * 1000.0).round() as u32,
+            edge_at_front_um: edge(front[1]),
+            fast_edge_at_front_um: edge(front[2]),
             edge_at_wall_end_um: ((side_ahead - wall_mm / 2.0) * 1000.0).round().max(0.0) as u32,
             edge_at_wall_start_um: ((side_ahead + wall_mm / 2.0) * 1000.0).round().max(0.0) as u32,
             posture_gap: f.posture_gap,
@@ -410,7 +412,7 @@ impl Robot {
 
     /// The five IR sensors' thresholds and ranges.
     fn check_sensors(&self) -> Result<(), (&'static str, String)> {
-        let bits = [2usize, 1, 3, 1, 2];
+        let bits = [2usize, 1, 4, 1, 2];
         if self.ir.sensors.len() != 5 {
             return Err(("sensors", "five sensors, U1 to U5".into()));
         }
@@ -421,7 +423,7 @@ impl Robot {
                 return Err((
                     "thresholds_mm",
                     format!(
-                        "{} falling positive distances for {} (sides 2, diagonals 1, front 3)",
+                        "{} falling positive distances for {} (sides 2, diagonals 1, front 4)",
                         bits, s.name
                     ),
                 ));
