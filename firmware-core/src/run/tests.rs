@@ -713,8 +713,9 @@ fn a_fast_run_reads_the_front_edge_level_nearer_the_edge() {
 fn a_fast_run_too_turns_back_what_its_corrections_turned_it_by_beyond_their_mean() {
     // As the search does (`back_on_its_line_the_mouse_turns_back_…`),
     // with the fast run's table at search speeds: far from the left wall
-    // from step 10 to 150, then on its line. Back on it, the mouse turns back the corrections' excess
-    // over their mean; a wall that ends instead keeps the heading.
+    // from step 10 to 150, then on its line. Back on it, the mouse turns
+    // back the corrections' excess over their mean; a wall that ends
+    // instead keeps the heading.
     let cfg = FAST_AT_SEARCH_SPEEDS;
     let tables = Tables::new(&cfg);
     let steered_at = |back: u8, step: i64| {
