@@ -21,6 +21,10 @@ pub struct Config {
     /// Search speed on straights and in turns (the outer wheel's in the
     /// thesis' turns, the centre's in clothoids), steps/s.
     pub search_speed: u32,
+    /// Search speed into and in continuous turns (the outer wheel's in
+    /// the thesis' turns, the centre's in clothoids), steps/s: the lead-in
+    /// straight slows to it from [`Config::search_speed`].
+    pub search_turn_speed: u32,
     /// Fast-run acceleration, steps/s².
     pub fast_accel: u32,
     /// Fast-run top speed, steps/s.
@@ -164,7 +168,7 @@ pub struct Tables {
     /// Fast-run table (fast-run acceleration).
     pub fast: AccelTable,
     /// The search's clothoid turns: their wheels part along it
-    /// ([`Config::turn_accel`] at the search speed).
+    /// ([`Config::turn_accel`] at the search's turn speed).
     pub search_turn: AccelTable,
     /// The fast runs' clothoid turns ([`Config::turn_accel`] at the
     /// fast-run turn speed).
@@ -177,7 +181,7 @@ impl Tables {
         Tables {
             search: AccelTable::new(cfg.timer_hz, cfg.search_accel),
             fast: AccelTable::new(cfg.timer_hz, cfg.fast_accel),
-            search_turn: AccelTable::new(cfg.timer_hz, cfg.turn_accel(cfg.search_speed)),
+            search_turn: AccelTable::new(cfg.timer_hz, cfg.turn_accel(cfg.search_turn_speed)),
             fast_turn: AccelTable::new(cfg.timer_hz, cfg.turn_accel(cfg.fast_turn_speed)),
         }
     }

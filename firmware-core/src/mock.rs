@@ -23,6 +23,7 @@ pub const THESIS: Config = Config {
     cell_mm: 180,
     search_accel: 1000,
     search_speed: 200,
+    search_turn_speed: 200,
     fast_accel: 4000,
     fast_top_speed: 1000,
     fast_turn_speed: 200,

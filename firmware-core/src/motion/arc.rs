@@ -210,7 +210,7 @@ mod tests {
         let (table, turn_table, speed) = if fast {
             (&tables.fast, &tables.fast_turn, cfg.fast_turn_speed)
         } else {
-            (&tables.search, &tables.search_turn, cfg.search_speed)
+            (&tables.search, &tables.search_turn, cfg.search_turn_speed)
         };
         let f = cfg.timer_hz as f64;
         let entry = table.index_for(cfg.timer_hz, speed);
@@ -270,6 +270,11 @@ mod tests {
                 fast_clothoid_turns: true,
                 fast_turn_speed: speed,
                 search_speed: if fast { THESIS.search_speed } else { speed },
+                search_turn_speed: if fast {
+                    THESIS.search_turn_speed
+                } else {
+                    speed
+                },
                 yaw_half_period_us: 46_200,
                 ..THESIS
             };

@@ -120,6 +120,7 @@ impl Drive {
             // speed, whatever speed the straight before it ended at.
             self.index = hold;
         } else if self.moving
+            && self.index <= hold
             && matches!(leg.profile, Profile::Ramp { top, end } if top == end && top == hold)
         {
             // So does the outer wheel: both start the turn together (from
@@ -240,6 +241,11 @@ impl Drive {
         self.moving = true;
         if self.remaining == 0 {
             self.leg = None;
+            // A leg that ends on the table's first step ends at rest: the
+            // next starts from it (a pivot's wheels, a stop's).
+            if matches!(leg.profile, Profile::Ramp { end: 0, .. }) && self.index == 0 {
+                self.moving = false;
+            }
             return (
                 Tick {
                     pulse,
@@ -434,6 +440,55 @@ mod tests {
             d.tick(&table);
         }
         assert_eq!(d.begin(cruise, &table, 100), table.count(100));
+    }
+
+    #[test]
+    fn a_leg_after_one_that_ended_at_rest_ramps_up_from_rest() {
+        // A pivot's wheel ends on the table's first step, at rest; the
+        // straight out of the dead end after it ramps up again. Begun at
+        // its cruise speed, at 450 steps/s it slid the tyres 11 mm and
+        // turned the mouse 2° (docs/physics.md, "A faster search").
+        let table = AccelTable::new(50_000_000, 4370);
+        let mut d = Drive::default();
+        let pivot = Leg {
+            steps: 40,
+            forward: false,
+            profile: Profile::Ramp { top: 10, end: 0 },
+        };
+        d.begin(pivot, &table, 20);
+        while d.tick(&table).1.is_some() {}
+        assert!(!d.moving());
+        let out = Leg {
+            steps: 100,
+            forward: true,
+            profile: Profile::Ramp { top: 20, end: 20 },
+        };
+        assert_eq!(d.begin(out, &table, 20), table.count(0));
+    }
+
+    #[test]
+    fn a_leg_slower_than_the_one_before_it_ramps_down_to_its_speed() {
+        // The search's lead-in into a turn, from its straights' speed
+        // down to its turns': one index a step, not in one jump.
+        let table = AccelTable::new(50_000_000, 4370);
+        let mut d = Drive::default();
+        let straight = Leg {
+            steps: 200,
+            forward: true,
+            profile: Profile::Ramp { top: 18, end: 18 },
+        };
+        d.begin(straight, &table, 10);
+        while d.tick(&table).1.is_some() {}
+        let lead_in = Leg {
+            steps: 32,
+            forward: true,
+            profile: Profile::Ramp { top: 10, end: 10 },
+        };
+        assert_eq!(d.begin(lead_in, &table, 10), table.count(17));
+        let counts: [u32; 9] = core::array::from_fn(|_| d.tick(&table).1.unwrap());
+        assert_eq!(counts[0], table.count(16));
+        assert_eq!(counts[6], table.count(10));
+        assert_eq!(counts[8], table.count(10));
     }
 
     /// The counts of the next `N` steps of a drive cruising at `count`,

@@ -69,6 +69,7 @@ impl RunState {
 #[derive(Clone, Copy)]
 struct Indexes {
     search: u16,
+    search_turn: u16,
     pivot: u16,
     fast_top: u16,
     fast_turn: u16,
@@ -182,6 +183,7 @@ impl<'t> Firmware<'t> {
             || cfg.track_um == 0
             || cfg.track_um >= cfg.cell_mm * 1000
             || cfg.search_speed == 0
+            || cfg.search_turn_speed == 0
             || cfg.fast_top_speed == 0
             || cfg.fast_turn_speed == 0
             || cfg.pivot_speed == 0
@@ -192,6 +194,7 @@ impl<'t> Firmware<'t> {
         let f = cfg.timer_hz;
         let idx = Indexes {
             search: tables.search.index_for(f, cfg.search_speed),
+            search_turn: tables.search.index_for(f, cfg.search_turn_speed),
             pivot: tables.search.index_for(f, cfg.pivot_speed),
             fast_top: tables.fast.index_for(f, cfg.fast_top_speed),
             fast_turn: tables.fast.index_for(f, cfg.fast_turn_speed),

@@ -35,7 +35,7 @@ impl Firmware<'_> {
         if self.fast_table {
             (self.idx.fast_top, self.idx.fast_turn)
         } else {
-            (self.idx.search, self.idx.search)
+            (self.idx.search, self.idx.search_turn)
         }
     }
 

@@ -31,6 +31,10 @@ fn hold(sensor: usize) -> u8 {
 /// reported it among them), and reads missing it that drop the change.
 const EDGE_READS: u8 = 2;
 
+/// How far, µm, the front wall's near level may move the stop from where
+/// the odometer puts it.
+const STOP_MOST_UM: i64 = 15_000;
+
 /// How far, µm, a position fix may move the cell edge within half a cell
 /// of the one before it on the same straight.
 const AGREE_UM: i64 = 8_000;
@@ -605,6 +609,15 @@ impl Firmware<'_> {
         let moved = self.odometer.wrapping_sub(p.odometer) as i64 * step;
         let left_now = p.distance_um as i64 * 1000 - moved;
         if p.stop {
+            // Within STOP_MOST_UM of where the odometer puts the stop, as
+            // a post's fix is within 15 mm of its edge: a front receiver
+            // stuck on, or a glint, reads the near level at once, and
+            // taken, it stopped the mouse 59 mm short of the centre it
+            // then turned about in, lost.
+            let left_nm = self.drives[0].remaining() as i64 * step;
+            if (left_now - left_nm).abs() > STOP_MOST_UM * 1000 {
+                return;
+            }
             let left = ((left_now.max(0) + step / 2) / step).max(1) as u32;
             for d in &mut self.drives {
                 d.set_remaining(left);

@@ -576,6 +576,83 @@ fn a_side_wall_changing_on_a_turns_lead_in_does_not_move_the_arc() {
 }
 
 #[test]
+fn the_search_slows_from_its_straights_speed_to_its_turns_speed_on_the_lead_in() {
+    // The fast profile's search: straights at 400 steps/s, the thesis'
+    // turn with its outer wheel at 300.
+    let cfg = Config {
+        search_accel: 4370,
+        search_speed: 400,
+        search_turn_speed: 300,
+        ..THESIS
+    };
+    let tables = Tables::new(&cfg);
+    let walls = |step| codes(turn_walls(65, i64::MAX)(step));
+    // The left wheel is the right turn's outer one; its count against the
+    // table's for a speed (the table's nearest entry below it).
+    let at = |fw: &Firmware, steps_s| {
+        let entry = tables.search.index_for(cfg.timer_hz, steps_s);
+        fw.drives[0].counts_now(&tables.search) == tables.search.count(entry)
+    };
+    let (fw, _) = drive(
+        corridor_firmware_of(cfg, &tables),
+        |_| {},
+        walls,
+        |_, hw| hw.steps[0] >= 60,
+    );
+    assert!(at(&fw, 400), "the straight not at 400 steps/s");
+    let in_arc = |fw: &Firmware| fw.current[0].is_some_and(|s| s.straight.is_none());
+    let (fw, _) = drive(
+        corridor_firmware_of(cfg, &tables),
+        |_| {},
+        walls,
+        |fw, hw| in_arc(fw) || hw.steps[0] > 400,
+    );
+    assert!(in_arc(&fw), "no arc");
+    assert!(at(&fw, 300), "the arc not at 300 steps/s");
+}
+
+/// The left wheel's steps where the search's stop at the centre of the
+/// dead end (0, 1) ends (the pivot begins): the front receiver reports its
+/// near level from step `near_from` on.
+fn dead_end_stop(near_from: i64) -> i64 {
+    let tables = Tables::new(&THESIS);
+    let seen = |step: i64| {
+        let mut c = codes(Walls {
+            left: true,
+            front: step >= 40,
+            right: true,
+        });
+        if step >= near_from {
+            c[2] |= crate::board::FRONT_NEAR;
+        }
+        c
+    };
+    let pivot = |fw: &Firmware| fw.current[0].is_some_and(|s| s.straight.is_none());
+    let (fw, hw) = drive_seeing(&tables, seen, |fw, hw| pivot(fw) || hw.steps[0] > 600);
+    assert!(pivot(&fw), "no pivot");
+    hw.steps[0]
+}
+
+#[test]
+fn the_front_walls_near_level_moves_the_stop_by_at_most_15_mm() {
+    // The centre of (0, 1) is 229 steps out; the near level (60 mm) comes
+    // on 31 mm (39.5 steps) before it.
+    let on_time = dead_end_stop(190);
+    assert!((228..=231).contains(&on_time), "stopped at {on_time}");
+    // 10 mm early: the stop moves with it.
+    let early = dead_end_stop(177);
+    assert!(
+        (on_time - 15..=on_time - 11).contains(&early),
+        "stopped at {early}"
+    );
+    // A receiver stuck on reads it at once, 59 mm early: ignored, the
+    // stop is where the odometer puts it (taken, it stopped the mouse
+    // 59 mm short, lost).
+    let stuck = dead_end_stop(0);
+    assert!((228..=231).contains(&stuck), "stopped at {stuck}");
+}
+
+#[test]
 fn in_a_fast_run_the_receivers_turn_the_mouse_by_at_most_five_degrees_on_a_straight() {
     // The fast run's table from the first straight on.
     let cfg = FAST_AT_SEARCH_SPEEDS;

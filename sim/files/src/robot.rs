@@ -153,8 +153,11 @@ pub struct Sensor {
 pub struct FirmwareParams {
     /// Search acceleration, steps/s² (thesis β = 1000).
     pub search_accel: u32,
-    /// Search speed, steps/s.
+    /// Search speed on straights, steps/s.
     pub search_speed: u32,
+    /// Search speed into and in turns, steps/s: the outer wheel's in the
+    /// thesis' turns, the centre's in clothoids (the lead-in slows to it).
+    pub search_turn_speed: u32,
     /// Fast-run acceleration, steps/s².
     pub fast_accel: u32,
     /// Fast-run top speed, steps/s.
@@ -254,6 +257,7 @@ impl Robot {
             cell_mm,
             search_accel: f.search_accel,
             search_speed: f.search_speed,
+            search_turn_speed: f.search_turn_speed,
             fast_accel: f.fast_accel,
             fast_top_speed: f.fast_top_speed,
             fast_turn_speed: f.fast_turn_speed,
@@ -285,7 +289,12 @@ impl Robot {
     pub fn planned_accelerations(&self, f: &FirmwareParams, cell_mm: f64) -> (f64, f64) {
         let straight = f.fast_accel.max(f.search_accel) as f64 * self.step_m();
         let lateral = self
-            .turn_lateral_m_s2(f, f.search_speed as f64, cell_mm, f.search_clothoid_turns)
+            .turn_lateral_m_s2(
+                f,
+                f.search_turn_speed as f64,
+                cell_mm,
+                f.search_clothoid_turns,
+            )
             .max(self.turn_lateral_m_s2(
                 f,
                 f.fast_turn_speed as f64,
@@ -456,6 +465,7 @@ impl Robot {
         if [
             f.search_accel,
             f.search_speed,
+            f.search_turn_speed,
             f.fast_accel,
             f.fast_top_speed,
             f.fast_turn_speed,

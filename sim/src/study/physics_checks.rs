@@ -463,7 +463,7 @@ pub fn arc_offset(robot: &Robot, profile: &FirmwareParams, turn: TurnOf) -> ArcO
     let cfg = robot.firmware_config(profile, 180, 12.0, 1, 900.0);
     let step = robot.step_m();
     let (rate, beta) = match turn {
-        TurnOf::Search => (cfg.search_speed as f64, cfg.search_accel as f64),
+        TurnOf::Search => (cfg.search_turn_speed as f64, cfg.search_accel as f64),
         TurnOf::FastRun => (cfg.fast_turn_speed as f64, cfg.fast_accel as f64),
     };
     let mut left = Vec::new();
@@ -904,7 +904,7 @@ pub fn profile_limits(robot: &Robot, name: &str, f: &FirmwareParams) -> ProfileL
         name: name.to_string(),
         margin_m_s2: margin,
         fast_accel_m_s2: a,
-        search_turn_m_s2: lateral(f.search_speed, f.search_clothoid_turns),
+        search_turn_m_s2: lateral(f.search_turn_speed, f.search_clothoid_turns),
         fast_turn_m_s2: lateral(f.fast_turn_speed, fast),
         turn_speed_at_margin: speed_at_margin,
         accel_torque_mn_m: torque * 1000.0,
