@@ -152,7 +152,8 @@ fn a_half_size_maze_is_driven_at_the_robots_classic_pitch() {
     let file = mazefile::read(&dir.join("japan2024hef.txt")).unwrap();
     assert_eq!((file.maze.width(), file.maze.height()), (32, 32));
     // The thesis profile's search, at 200 steps/s: the fast profile's, at
-    // 400, gets further and presses on a wall 738 s in (docs/batch.md).
+    // 400, gets further and presses on a wall 738 s in (docs/physics.md,
+    // "Over the competition mazes").
     let mut loaded = scene::builtin();
     loaded.maze = file;
     loaded.scene.profile = "thesis".into();
