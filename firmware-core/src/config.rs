@@ -18,8 +18,7 @@ pub struct Config {
     pub cell_mm: u32,
     /// Search-run acceleration, steps/s² (the thesis' β = 1000).
     pub search_accel: u32,
-    /// Search speed on straights and in turns (the outer wheel's in the
-    /// thesis' turns, the centre's in clothoids), steps/s.
+    /// Search speed on straights, steps/s.
     pub search_speed: u32,
     /// Search speed into and in continuous turns (the outer wheel's in
     /// the thesis' turns, the centre's in clothoids), steps/s: the lead-in
