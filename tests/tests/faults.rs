@@ -49,6 +49,12 @@ fn assert_stopped_safely(r: &TwinReport, outcomes: &[&str]) {
     assert!(moved < 1e-4, "still moving: {moved} m in the last 30 ms");
 }
 
+/// The share of the five receivers' samples (833 a second each) that the
+/// run lost to dropouts.
+fn dropout_share(r: &TwinReport) -> f64 {
+    r.injected.dropouts as f64 / (r.maze_time_s * 833.0 * 5.0)
+}
+
 #[test]
 fn ir_noise_and_dropouts_leave_the_map_right_and_the_run_clean() {
     let r = run(
@@ -59,9 +65,8 @@ fn ir_noise_and_dropouts_leave_the_map_right_and_the_run_clean() {
         },
         0,
     );
-    // About one sample in twenty of each of five sensors, at 833 Hz.
-    let samples = r.maze_time_s * 833.0 * 5.0;
-    let share = r.injected.dropouts as f64 / samples;
+    // About one sample in twenty of each of five sensors.
+    let share = dropout_share(&r);
     assert!((0.04..0.06).contains(&share), "{share}");
     assert_clean(&r);
 }
@@ -79,15 +84,16 @@ fn one_burst_in_ten_lost_leaves_the_run_clean() {
         },
         0,
     );
-    let share = r.injected.dropouts as f64 / (r.maze_time_s * 833.0 * 5.0);
+    let share = dropout_share(&r);
     assert!((0.09..0.11).contains(&share), "{share}");
     assert_clean(&r);
 }
 
 #[test]
 fn false_walls_seen_for_a_moment_do_not_change_the_map() {
-    // 20 ms is 8 wall reads: under 3/8 of the vote's ~25 readings on the
-    // 19 mm from a turn's end to its decision at the search's 400 steps/s
+    // 20 ms is 8 wall reads: under 3/8 of the vote's readings on the 20 mm
+    // from a turn's end to its decision at the search's 400 steps/s (most
+    // often 29, 3/8 of them 11; at the fewest seen, 21, about 3/8)
     // (at 30 ms, beyond 3/8 even of a full 32, this run ends stuck at
     // 64 s, at rest; docs/faults.md).
     let r = run(

@@ -31,9 +31,9 @@ fn hold(sensor: usize) -> u8 {
 /// reported it among them), and reads missing it that drop the change.
 const EDGE_READS: u8 = 2;
 
-/// How far, µm, the front wall's near level may move the stop from where
-/// the odometer puts it.
-const STOP_MOST_UM: i64 = 15_000;
+/// How far, µm, a position fix may move the cell edge (or the front wall's
+/// near level the stop) from where the odometer puts it.
+const FIX_MOST_UM: i64 = 15_000;
 
 /// How far, µm, a position fix may move the cell edge within half a cell
 /// of the one before it on the same straight.
@@ -181,19 +181,19 @@ impl Firmware<'_> {
         let front = match (k, self.both(|s| s.is(Straight::Stop))) {
             (0, _) => 0,
             (_, true) => 3,
-            (_, false) => self.front_edge().1,
+            (_, false) => self.front_edge().0.trailing_zeros() as u8,
         };
         [k, 0, front, 0, k]
     }
 
     /// The front's edge level this run reads, where its turns leave a
-    /// straight before a cell edge: its code bit, its setting, and the
-    /// axle's distance to the edge when it first reports.
-    fn front_edge(&self) -> (u8, u8, u32) {
+    /// straight before a cell edge: its code bit (bit k is setting k), and
+    /// the axle's distance to the edge when it first reports.
+    fn front_edge(&self) -> (u8, u32) {
         if self.fast_table {
-            (FRONT_EDGE_FAST, 2, self.cfg.fast_edge_at_front_um)
+            (FRONT_EDGE_FAST, self.cfg.fast_edge_at_front_um)
         } else {
-            (FRONT_EDGE, 1, self.cfg.edge_at_front_um)
+            (FRONT_EDGE, self.cfg.edge_at_front_um)
         }
     }
 
@@ -463,13 +463,13 @@ impl Firmware<'_> {
         let fixes =
             self.both(|s| s.is(Straight::ToEdge)) || self.both(|s| s.is(Straight::LeadIn)) && !seen;
         if changed[1] && front && fixes && !self.front_fixed {
-            self.watch(2, self.front_edge().2, false);
+            self.watch(2, self.front_edge().1, false);
         }
         // Seen where it would be for a mouse on time, and for more than a
         // flicker (whether it held or not, as dropouts break it), the
         // level seen again on the lead-in is not at its distance.
         if front && self.both(|s| s.is(Straight::ToEdge)) {
-            let near_nm = (self.front_edge().2 as u64 + 5_000) * 1000;
+            let near_nm = (self.front_edge().1 as u64 + 5_000) * 1000;
             if self.drives[0].remaining() as u64 * self.cfg.step_nm as u64 <= near_nm {
                 self.edge_seen = self.edge_seen.saturating_add(1);
             }
@@ -609,13 +609,13 @@ impl Firmware<'_> {
         let moved = self.odometer.wrapping_sub(p.odometer) as i64 * step;
         let left_now = p.distance_um as i64 * 1000 - moved;
         if p.stop {
-            // Within STOP_MOST_UM of where the odometer puts the stop, as
-            // a post's fix is within 15 mm of its edge: a front receiver
+            // Within FIX_MOST_UM of where the odometer puts the stop, as
+            // a post's fix is of its edge: a front receiver
             // stuck on, or a glint, reads the near level at once, and
             // taken, it stopped the mouse 59 mm short of the centre it
             // then turned about in, lost.
             let left_nm = self.drives[0].remaining() as i64 * step;
-            if (left_now - left_nm).abs() > STOP_MOST_UM * 1000 {
+            if (left_now - left_nm).abs() > FIX_MOST_UM * 1000 {
                 return;
             }
             let left = ((left_now.max(0) + step / 2) / step).max(1) as u32;
@@ -637,8 +637,8 @@ impl Firmware<'_> {
                 left_nm - steps as i64 * step,
                 (steps as i64 * step) + p.distance_um as i64 * 1000 + 5_000_000,
             ),
-            (None, 0) => (cell_nm, 15_000_000),
-            (None, r) => (r, 15_000_000),
+            (None, 0) => (cell_nm, FIX_MOST_UM * 1000),
+            (None, r) => (r, FIX_MOST_UM * 1000),
         };
         let error = left_now - to_edge;
         if left_now <= 0 || error.abs() > most || left_nm + error < 0 {
