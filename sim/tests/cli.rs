@@ -255,8 +255,26 @@ fn ctrl_c_ends_a_logged_run_with_a_finished_mcap_file() {
     let tmp = temp("interrupt");
     let dir = tmp.path();
     let mcap = dir.join("run.mcap");
+    // A 32 × 32 maze at the classic pitch: its logged run takes seconds,
+    // where the default scene's (since session 17's faster search) ends
+    // in about 0.3 s, before the interrupt could come.
+    let maze = dir.join("m32.txt");
+    let o = mousetwin(&[
+        "maze",
+        "generate",
+        "--width",
+        "32",
+        "--height",
+        "32",
+        "--seed",
+        "1",
+        "-o",
+        maze.to_str().unwrap(),
+    ]);
+    assert!(o.status.success());
     let child = Command::new(env!("CARGO_BIN_EXE_mousetwin"))
-        .args(["run", "--headless", "--mcap", mcap.to_str().unwrap()])
+        .args(["run", "--headless", "--maze", maze.to_str().unwrap()])
+        .args(["--mcap", mcap.to_str().unwrap()])
         .stdout(std::process::Stdio::piped())
         .spawn()
         .unwrap();
