@@ -31,6 +31,11 @@ pub struct Config {
     /// Fast-run speed into and in turns (the outer wheel's in the thesis'
     /// turns, the centre's in clothoids), steps/s.
     pub fast_turn_speed: u32,
+    /// Fast-run speed into and in a turn of a staircase, steps/s: a turn
+    /// with less than a cell of straight before or after it, where the
+    /// straights beside the arcs are too short for the walls to fix the
+    /// mouse between them (at most [`Config::fast_turn_speed`]).
+    pub fast_stair_turn_speed: u32,
     /// Straight before and after a continuous turn's arc, µm: the arc's
     /// radius is half a cell less this.
     pub turn_straight_um: u32,

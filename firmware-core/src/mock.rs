@@ -27,6 +27,7 @@ pub const THESIS: Config = Config {
     fast_accel: 4000,
     fast_top_speed: 1000,
     fast_turn_speed: 200,
+    fast_stair_turn_speed: 200,
     pivot_speed: 300,
     turn_straight_um: 25_000,
     turn_inset_um: 300,

@@ -96,23 +96,30 @@ pub(crate) struct Drive {
     echoes: [u16; ECHOES],
     /// The leg is a clothoid turn's: its indices are on the turn's table.
     turning: bool,
+    /// The run's table index a clothoid turn was entered at: the leg
+    /// after it resumes that speed.
+    resume: u16,
 }
 
 impl Drive {
     /// Starts `leg` and returns the timer count to the first step (`table`
     /// is the turn's for a clothoid turn's leg, else the run's). A turn's
     /// leg starts from its entry index on the turn's table, and the leg
-    /// after it from `hold` on the run's again.
+    /// after it from the run's index it was entered at (`hold` if it was
+    /// entered from rest).
     pub fn begin(&mut self, leg: Leg, table: &AccelTable, hold: u16) -> u32 {
         self.leg = Some(leg);
         self.remaining = leg.steps;
         let turning = leg.profile.on_turn_table();
+        if turning && !self.turning {
+            self.resume = if self.moving { self.index } else { hold };
+        }
         if let Profile::Turn { end, .. } = leg.profile
             && self.moving
         {
             self.index = end;
         } else if self.turning {
-            self.index = hold;
+            self.index = self.resume;
         }
         self.turning = turning;
         if let Profile::Scaled { .. } = leg.profile {
@@ -489,6 +496,41 @@ mod tests {
         assert_eq!(counts[0], table.count(16));
         assert_eq!(counts[6], table.count(10));
         assert_eq!(counts[8], table.count(10));
+    }
+
+    #[test]
+    fn the_leg_after_a_clothoid_turn_resumes_the_speed_the_turn_was_entered_at() {
+        // A staircase's turn entered at index 40 of the run's table, the
+        // run's other turns at 50 (`hold`): the lead-out goes on at 40.
+        let (table, turn_table) = (
+            AccelTable::new(50_000_000, 4370),
+            AccelTable::new(50_000_000, 2000),
+        );
+        let mut d = Drive::default();
+        let lead_in = Leg {
+            steps: 100,
+            forward: true,
+            profile: Profile::Ramp { top: 40, end: 40 },
+        };
+        d.begin(lead_in, &table, 50);
+        while d.tick(&table).1.is_some() {}
+        let arc = Leg {
+            steps: 60,
+            forward: true,
+            profile: Profile::Turn {
+                peak: 30,
+                end: 20,
+                count: turn_table.count(30),
+            },
+        };
+        d.begin(arc, &turn_table, 50);
+        while d.tick(&turn_table).1.is_some() {}
+        let lead_out = Leg {
+            steps: 100,
+            forward: true,
+            profile: Profile::Ramp { top: 40, end: 40 },
+        };
+        assert_eq!(d.begin(lead_out, &table, 50), table.count(40));
     }
 
     /// The counts of the next `N` steps of a drive cruising at `count`,

@@ -73,6 +73,7 @@ struct Indexes {
     pivot: u16,
     fast_top: u16,
     fast_turn: u16,
+    fast_stair_turn: u16,
     fast_pivot: u16,
 }
 
@@ -145,6 +146,8 @@ pub struct Firmware<'t> {
     episode: sensing::Episode,
     decide_now: bool,
     next_move: Option<Move>,
+    /// Cells of the move queued last: the straight before the next turn.
+    last_cells: u8,
     since_correction: u16,
     half_steps_owed: u8,
     request: (i8, u8),
@@ -186,6 +189,8 @@ impl<'t> Firmware<'t> {
             || cfg.search_turn_speed == 0
             || cfg.fast_top_speed == 0
             || cfg.fast_turn_speed == 0
+            || cfg.fast_stair_turn_speed == 0
+            || cfg.fast_stair_turn_speed > cfg.fast_turn_speed
             || cfg.pivot_speed == 0
         {
             return Err(FirmwareError::Geometry);
@@ -198,6 +203,7 @@ impl<'t> Firmware<'t> {
             pivot: tables.search.index_for(f, cfg.pivot_speed),
             fast_top: tables.fast.index_for(f, cfg.fast_top_speed),
             fast_turn: tables.fast.index_for(f, cfg.fast_turn_speed),
+            fast_stair_turn: tables.fast.index_for(f, cfg.fast_stair_turn_speed),
             fast_pivot: tables.fast.index_for(f, cfg.pivot_speed),
         };
         Ok(Firmware {
@@ -235,6 +241,7 @@ impl<'t> Firmware<'t> {
             heading_owed: 0,
             decide_now: false,
             next_move: None,
+            last_cells: 0,
             since_correction: u16::MAX,
             half_steps_owed: 0,
             request: (0, 0),

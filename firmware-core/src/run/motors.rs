@@ -8,7 +8,7 @@ use super::{Firmware, LOOKAHEAD};
 use crate::board::Board;
 use crate::brain::Outcome;
 use crate::motion::accel::AccelTable;
-use crate::motion::motor::Motor;
+use crate::motion::motor::{Motor, Profile};
 use crate::motion::queue::{Segment, Straight};
 
 impl<'t> Firmware<'t> {
@@ -126,7 +126,12 @@ impl<'t> Firmware<'t> {
                     self.drives[m].cancel_correction();
                     self.episode = Episode::default();
                 }
-                let (_, turn) = self.cruise();
+                // The thesis' inner wheel holds its turn's speed: the
+                // outer wheel's.
+                let turn = match (seg.legs[m].profile, seg.legs[1 - m].profile) {
+                    (Profile::Scaled { .. }, Profile::Ramp { top, .. }) => top,
+                    _ => self.cruise().1,
+                };
                 let table = if seg.legs[m].profile.on_turn_table() {
                     self.turn_table()
                 } else {

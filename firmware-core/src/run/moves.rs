@@ -39,6 +39,17 @@ impl Firmware<'_> {
         }
     }
 
+    /// The table index of a turn's speed, the turn with `before` cells of
+    /// straight before it and `after` after it: in fast runs a
+    /// staircase's turn (no full cell of straight on one side) is slower.
+    fn turn_speed(&self, before: u8, after: u8) -> u16 {
+        if self.fast_table && before.min(after) <= 1 {
+            self.idx.fast_stair_turn
+        } else {
+            self.cruise().1
+        }
+    }
+
     /// The turn calibration (inset, lag) of the current run's turn speed,
     /// µm (a negative inset widens the arc).
     fn turn_calibration(&self) -> (i64, u64) {
@@ -92,7 +103,7 @@ impl Firmware<'_> {
             (Rel::Left | Rel::Right, Place::Edge) if self.continuous_turns() => {
                 // A short straight, the arc, and the same straight out: on
                 // the straights the walls can fix the position.
-                let (_, speed) = self.cruise();
+                let speed = self.turn_speed(self.last_cells, mv.cells);
                 let (inset, lag) = self.turn_calibration();
                 // The arc's radius is drawn in by the inset; clothoids
                 // shorten the straights beside it.
@@ -135,11 +146,11 @@ impl Firmware<'_> {
             straight_um += cell / 2;
         }
         if straight_um > 0 {
-            let (top, turn) = self.cruise();
-            let last = match end {
-                End::Cruise => top,
-                End::Turn => turn,
-                End::Stop => 0,
+            let (top, _) = self.cruise();
+            let last = match (end, self.next_move) {
+                (End::Cruise, _) => top,
+                (End::Turn, next) => self.turn_speed(mv.cells, next.map_or(0, |n| n.cells)),
+                (End::Stop, _) => 0,
             };
             let kind = if end == End::Stop {
                 Straight::Stop
@@ -153,6 +164,7 @@ impl Firmware<'_> {
         } else {
             Place::Edge
         };
+        self.last_cells = mv.cells;
     }
 
     pub(super) fn queue_straight(&mut self, um: u64, top: u16, end: u16, kind: Straight) {

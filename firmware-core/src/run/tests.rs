@@ -6,8 +6,8 @@ use crate::board::{SENSORS, SIDE_FAR, SIDE_NEAR, SIDE_NONE};
 use crate::brain::{Move, Strategy, Walls};
 use crate::maze::{Cell, CellSet, Dir, Side};
 use crate::mock::{MockBoard, THESIS, codes};
-use crate::motion::motor::Motor;
-use crate::motion::queue::QUEUE;
+use crate::motion::motor::{Motor, Profile};
+use crate::motion::queue::{QUEUE, Straight};
 use sensing::STEER_MOST;
 
 /// A corridor: walls left and right, open ahead.
@@ -811,4 +811,67 @@ fn a_fast_run_too_turns_back_what_its_corrections_turned_it_by_beyond_their_mean
     assert_eq!(steered_at(SIDE_NEAR, 150), 10);
     assert_eq!(steered_at(SIDE_NEAR, 330), 5);
     assert_eq!(steered_at(SIDE_NONE, 330), 11);
+}
+
+#[test]
+fn a_fast_runs_staircase_turns_at_its_staircase_speed_and_its_other_turns_at_its_turn_speed() {
+    // The fast profile's clothoids at 500 steps/s, a staircase's at 480:
+    // a right turn with three cells before and after it, then a left one
+    // with one cell after it (the next turn follows at once).
+    let cfg = Config {
+        fast_accel: 4370,
+        fast_top_speed: 1000,
+        fast_turn_speed: 500,
+        fast_stair_turn_speed: 480,
+        fast_clothoid_turns: true,
+        yaw_half_period_us: 46_200,
+        ..THESIS
+    };
+    let tables = Tables::new(&cfg);
+    let mut fw = corridor_firmware_of(cfg, &tables);
+    fw.state = RunState::FastRun;
+    fw.fast_table = true;
+    fw.place = Place::Edge;
+    fw.last_cells = 3;
+    let turn = tables.fast.index_for(cfg.timer_hz, 500);
+    let stair = tables.fast.index_for(cfg.timer_hz, 480);
+    assert!(stair < turn);
+    let (right, left, last) = (
+        Move {
+            turn: Rel::Right,
+            cells: 3,
+        },
+        Move {
+            turn: Rel::Left,
+            cells: 1,
+        },
+        Move {
+            turn: Rel::Right,
+            cells: 2,
+        },
+    );
+    // Each move's lead-in speed and the speed its straight ends at.
+    let mut speeds = |mv: Move, next: Option<Move>| {
+        fw.next_move = next;
+        fw.queue_move(mv, fw.end_after(next));
+        fw.queue.release();
+        let mut ramps = [None; 2];
+        while let Some(seg) = fw.queue.take(0) {
+            fw.queue.take(1);
+            if let Profile::Ramp { top, end } = seg.legs[0].profile {
+                match seg.straight {
+                    Some(Straight::LeadIn | Straight::Plain) => ramps[0] = Some(top),
+                    _ => ramps[1] = Some(end),
+                }
+            }
+        }
+        ramps
+    };
+    // Three cells on both sides: the turn speed; the straight after it
+    // slows to the staircase's.
+    assert_eq!(speeds(right, Some(left)), [Some(turn), Some(stair)]);
+    // The turn one cell before the next: the staircase's speed, as is the
+    // one after it (one cell before it).
+    assert_eq!(speeds(left, Some(last)), [Some(stair), Some(stair)]);
+    assert_eq!(speeds(last, None), [Some(stair), Some(0)]);
 }

@@ -165,6 +165,10 @@ pub struct FirmwareParams {
     /// Fast-run speed into and in turns, steps/s: the outer wheel's in
     /// the thesis' turns, the centre's in clothoids.
     pub fast_turn_speed: u32,
+    /// Fast-run speed into and in a staircase's turns (less than a cell of
+    /// straight before or after the turn), steps/s, at most
+    /// `fast_turn_speed`.
+    pub fast_stair_turn_speed: u32,
     /// Pivot peak wheel speed, steps/s.
     pub pivot_speed: u32,
     /// Straight before and after a continuous turn's arc, mm (the arc's
@@ -261,6 +265,7 @@ impl Robot {
             fast_accel: f.fast_accel,
             fast_top_speed: f.fast_top_speed,
             fast_turn_speed: f.fast_turn_speed,
+            fast_stair_turn_speed: f.fast_stair_turn_speed,
             pivot_speed: f.pivot_speed,
             turn_straight_um: (f.turn_straight_mm.clamp(0.0, 40.0) * 1000.0).round() as u32,
             turn_inset_um: (f.turn_inset_mm * 1000.0).round() as i32,
@@ -469,11 +474,15 @@ impl Robot {
             f.fast_accel,
             f.fast_top_speed,
             f.fast_turn_speed,
+            f.fast_stair_turn_speed,
             f.pivot_speed,
         ]
         .contains(&0)
         {
             return Err(("profiles", "speeds and accelerations above 0".into()));
+        }
+        if f.fast_stair_turn_speed > f.fast_turn_speed {
+            return Err(("fast_stair_turn_speed", "at most fast_turn_speed".into()));
         }
         if self.track_mm >= 180.0 {
             return Err(("track_mm", "a track narrower than a cell".into()));
