@@ -98,6 +98,11 @@ fn an_impossible_robot_value_is_named_with_what_was_expected() {
             "fast_turn_inset_mm",
         ),
         (
+            "fast_stair_turn_speed: 480",
+            "fast_stair_turn_speed: 600",
+            "fast_stair_turn_speed",
+        ),
+        (
             "skids_mm: [(45.0, 0.0), (-40.0, 0.0)]",
             "skids_mm: [(-40.0, 0.0)]",
             "skids_mm",
