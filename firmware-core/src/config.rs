@@ -196,6 +196,7 @@ impl Tables {
 pub enum FirmwareError {
     /// The maze brain refused the configuration.
     Search(ConfigError),
-    /// A step length, track or speed of zero, or a track wider than a cell.
+    /// A step length, track or speed of zero, a track wider than a cell, or
+    /// a staircase turn speed above the fast-run turn speed.
     Geometry,
 }
