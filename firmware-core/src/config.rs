@@ -28,6 +28,12 @@ pub struct Config {
     pub fast_accel: u32,
     /// Fast-run top speed, steps/s.
     pub fast_top_speed: u32,
+    /// Fast-run speed of a straight long enough to cruise a cell at it,
+    /// steps/s (at least [`Config::fast_top_speed`]): the posture corrects
+    /// only while cruising, so a straight goes faster than the top speed
+    /// only as far as a cell of cruise is still left at the speed it
+    /// reaches.
+    pub fast_sprint_speed: u32,
     /// Fast-run speed into and in turns (the outer wheel's in the thesis'
     /// turns, the centre's in clothoids), steps/s.
     pub fast_turn_speed: u32,
@@ -196,7 +202,8 @@ impl Tables {
 pub enum FirmwareError {
     /// The maze brain refused the configuration.
     Search(ConfigError),
-    /// A step length, track or speed of zero, a track wider than a cell, or
-    /// a staircase turn speed above the fast-run turn speed.
+    /// A step length, track or speed of zero, a track wider than a cell, a
+    /// staircase turn speed above the fast-run turn speed, or a sprint
+    /// speed below the fast-run top speed.
     Geometry,
 }

@@ -26,6 +26,7 @@ pub const THESIS: Config = Config {
     search_turn_speed: 200,
     fast_accel: 4000,
     fast_top_speed: 1000,
+    fast_sprint_speed: 1000,
     fast_turn_speed: 200,
     fast_stair_turn_speed: 200,
     pivot_speed: 300,

@@ -103,6 +103,11 @@ fn an_impossible_robot_value_is_named_with_what_was_expected() {
             "fast_stair_turn_speed",
         ),
         (
+            "fast_sprint_speed: 1400",
+            "fast_sprint_speed: 900",
+            "fast_sprint_speed",
+        ),
+        (
             "skids_mm: [(45.0, 0.0), (-40.0, 0.0)]",
             "skids_mm: [(-40.0, 0.0)]",
             "skids_mm",

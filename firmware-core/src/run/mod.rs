@@ -72,6 +72,7 @@ struct Indexes {
     search_turn: u16,
     pivot: u16,
     fast_top: u16,
+    fast_sprint: u16,
     fast_turn: u16,
     fast_stair_turn: u16,
     fast_pivot: u16,
@@ -191,6 +192,7 @@ impl<'t> Firmware<'t> {
             || cfg.fast_turn_speed == 0
             || cfg.fast_stair_turn_speed == 0
             || cfg.fast_stair_turn_speed > cfg.fast_turn_speed
+            || cfg.fast_sprint_speed < cfg.fast_top_speed
             || cfg.pivot_speed == 0
         {
             return Err(FirmwareError::Geometry);
@@ -202,6 +204,7 @@ impl<'t> Firmware<'t> {
             search_turn: tables.search.index_for(f, cfg.search_turn_speed),
             pivot: tables.search.index_for(f, cfg.pivot_speed),
             fast_top: tables.fast.index_for(f, cfg.fast_top_speed),
+            fast_sprint: tables.fast.index_for(f, cfg.fast_sprint_speed),
             fast_turn: tables.fast.index_for(f, cfg.fast_turn_speed),
             fast_stair_turn: tables.fast.index_for(f, cfg.fast_stair_turn_speed),
             fast_pivot: tables.fast.index_for(f, cfg.pivot_speed),

@@ -50,6 +50,25 @@ impl Firmware<'_> {
         }
     }
 
+    /// The top speed (table index) of a straight of `um` entered at index
+    /// `entry` and ending at index `end`: the run's cruise speed, and in
+    /// fast runs faster, up to the sprint speed, as far as the straight
+    /// still cruises a cell at the speed it reaches (one index a step up
+    /// from `entry` and down to `end`). The posture corrects only while
+    /// cruising: a straight that ramped up to 1400 steps/s and straight
+    /// down again carried its heading error uncorrected into the turn
+    /// after it (docs/physics.md, "Sprints").
+    fn straight_top(&self, um: u64, entry: u16, end: u16) -> u16 {
+        let (top, _) = self.cruise();
+        if !self.fast_table {
+            return top;
+        }
+        let steps = self.steps(um) as i64;
+        let cruise = self.steps(self.cfg.cell_mm as u64 * 1000) as i64;
+        let fits = (steps - cruise + entry as i64 + end as i64) / 2;
+        top.max(fits.clamp(0, self.idx.fast_sprint as i64) as u16)
+    }
+
     /// The turn calibration (inset, lag) of the current run's turn speed,
     /// µm (a negative inset widens the arc).
     fn turn_calibration(&self) -> (i64, u64) {
@@ -98,12 +117,17 @@ impl Firmware<'_> {
     pub(super) fn queue_move(&mut self, mv: Move, end: End) {
         let cell = self.cfg.cell_mm as u64 * 1000;
         let cells = mv.cells.max(1) as u64;
+        // The table index the move's last straight starts at (from rest
+        // at a centre; a straight on from an edge is taken as from rest,
+        // the slower sprint).
+        let mut entry = 0;
         let mut straight_um = match (mv.turn, self.place) {
             (Rel::Front, Place::Edge) => cells * cell,
             (Rel::Left | Rel::Right, Place::Edge) if self.continuous_turns() => {
                 // A short straight, the arc, and the same straight out: on
                 // the straights the walls can fix the position.
                 let speed = self.turn_speed(self.last_cells, mv.cells);
+                entry = speed;
                 let (inset, lag) = self.turn_calibration();
                 // The arc's radius is drawn in by the inset; clothoids
                 // shorten the straights beside it.
@@ -157,6 +181,7 @@ impl Firmware<'_> {
             } else {
                 Straight::ToEdge
             };
+            let top = self.straight_top(straight_um, entry, last);
             self.queue_straight(straight_um, top, last, kind);
         }
         self.place = if end == End::Stop {

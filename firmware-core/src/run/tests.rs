@@ -22,6 +22,7 @@ const CORRIDOR: Walls = Walls {
 const FAST_AT_SEARCH_SPEEDS: Config = Config {
     fast_accel: THESIS.search_accel,
     fast_top_speed: THESIS.search_speed,
+    fast_sprint_speed: THESIS.search_speed,
     fast_turn_speed: THESIS.search_speed,
     ..THESIS
 };
@@ -874,4 +875,67 @@ fn a_fast_runs_staircase_turns_at_its_staircase_speed_and_its_other_turns_at_its
     // one after it (one cell before it).
     assert_eq!(speeds(left, Some(last)), [Some(stair), Some(stair)]);
     assert_eq!(speeds(last, None), [Some(stair), Some(0)]);
+}
+
+#[test]
+fn a_fast_straight_goes_past_the_top_speed_only_as_far_as_a_cell_of_cruise_is_left() {
+    // Straights top out at 1000 steps/s and sprint to 1400; each is
+    // entered out of a clothoid at 500 steps/s and ends at the next one's.
+    let cfg = Config {
+        fast_accel: 4370,
+        fast_top_speed: 1000,
+        fast_sprint_speed: 1400,
+        fast_turn_speed: 500,
+        fast_stair_turn_speed: 500,
+        fast_clothoid_turns: true,
+        yaw_half_period_us: 46_200,
+        ..THESIS
+    };
+    let tables = Tables::new(&cfg);
+    let mut fw = corridor_firmware_of(cfg, &tables);
+    fw.state = RunState::FastRun;
+    fw.fast_table = true;
+    fw.place = Place::Edge;
+    fw.last_cells = 3;
+    let index = |speed| tables.fast.index_for(cfg.timer_hz, speed);
+    let (top, sprint, turn) = (index(1000), index(1400), index(500));
+    let cell = fw.steps(cfg.cell_mm as u64 * 1000);
+    // The top index and the steps of the straight after a right turn with
+    // `cells` cells after it (the arc takes most of the first).
+    let mut straight = |cells| {
+        let next = Some(Move {
+            turn: Rel::Left,
+            cells: 3,
+        });
+        fw.next_move = next;
+        fw.queue_move(
+            Move {
+                turn: Rel::Right,
+                cells,
+            },
+            fw.end_after(next),
+        );
+        fw.queue.release();
+        let mut out = None;
+        while let Some(seg) = fw.queue.take(0) {
+            fw.queue.take(1);
+            if let (true, Profile::Ramp { top, end }) =
+                (seg.is(Straight::ToEdge), seg.legs[0].profile)
+            {
+                assert_eq!(end, turn);
+                out = Some((top, seg.legs[0].steps));
+            }
+        }
+        out.expect("a straight to the next turn")
+    };
+    // A cell of straight: no room for more than the top speed.
+    assert_eq!(straight(2).0, top);
+    // Eight: the sprint speed.
+    assert_eq!(straight(9).0, sprint);
+    // Two: faster than the top speed, as far as a cell of cruise is left
+    // (up from the turn's index and down to it, one index a step).
+    let (two, steps) = straight(3);
+    assert!(top < two && two < sprint, "{two}");
+    let cruise = steps - 2 * (two - turn) as u32;
+    assert!(cruise >= cell && cruise < cell + 3, "{cruise} of {cell}");
 }

@@ -162,6 +162,10 @@ pub struct FirmwareParams {
     pub fast_accel: u32,
     /// Fast-run top speed, steps/s.
     pub fast_top_speed: u32,
+    /// Fast-run speed of a straight that still cruises a cell at it,
+    /// steps/s, at least `fast_top_speed` (shorter straights top out at
+    /// that).
+    pub fast_sprint_speed: u32,
     /// Fast-run speed into and in turns, steps/s: the outer wheel's in
     /// the thesis' turns, the centre's in clothoids.
     pub fast_turn_speed: u32,
@@ -264,6 +268,7 @@ impl Robot {
             search_turn_speed: f.search_turn_speed,
             fast_accel: f.fast_accel,
             fast_top_speed: f.fast_top_speed,
+            fast_sprint_speed: f.fast_sprint_speed,
             fast_turn_speed: f.fast_turn_speed,
             fast_stair_turn_speed: f.fast_stair_turn_speed,
             pivot_speed: f.pivot_speed,
@@ -473,6 +478,7 @@ impl Robot {
             f.search_turn_speed,
             f.fast_accel,
             f.fast_top_speed,
+            f.fast_sprint_speed,
             f.fast_turn_speed,
             f.fast_stair_turn_speed,
             f.pivot_speed,
@@ -483,6 +489,9 @@ impl Robot {
         }
         if f.fast_stair_turn_speed > f.fast_turn_speed {
             return Err(("fast_stair_turn_speed", "at most fast_turn_speed".into()));
+        }
+        if f.fast_sprint_speed < f.fast_top_speed {
+            return Err(("fast_sprint_speed", "at least fast_top_speed".into()));
         }
         if self.track_mm >= 180.0 {
             return Err(("track_mm", "a track narrower than a cell".into()));

@@ -127,7 +127,7 @@ fn print_checks(robot: &Robot, v: &Validation, failures: &[String]) {
             l.fast_turn_m_s2,
             l.fast_turn_m_s2 / l.margin_m_s2,
             l.turn_speed_at_margin,
-            robot.profiles[&l.name].fast_top_speed,
+            robot.profiles[&l.name].fast_sprint_speed,
             l.accel_torque_mn_m,
             l.top_speed_pull_out_mn_m,
             l.top_speed_at_margin

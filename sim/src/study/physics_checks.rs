@@ -395,7 +395,7 @@ pub fn overdrive(robot: &Robot, beta: f64, rate: f64) -> StepTrain {
 }
 
 /// Profile `name`'s search and fast-run ramps (its own tables): up, ten
-/// cells at speed, down.
+/// cells at speed (a fast run's at its sprint speed), down.
 pub fn firmware_ramps(robot: &Robot, name: &str, profile: &FirmwareParams) -> Vec<StepTrain> {
     let cfg = robot.firmware_config(profile, 180, 12.0, 1, 900.0);
     let f = cfg.timer_hz as f64;
@@ -403,7 +403,7 @@ pub fn firmware_ramps(robot: &Robot, name: &str, profile: &FirmwareParams) -> Ve
     let cell_steps = (0.18 / robot.step_m()) as u32;
     [
         ("search", &tables.search, cfg.search_speed),
-        ("fast run", &tables.fast, cfg.fast_top_speed),
+        ("fast run", &tables.fast, cfg.fast_sprint_speed),
     ]
     .into_iter()
     .map(|(run, table, speed)| {
@@ -874,7 +874,7 @@ pub struct ProfileLimits {
     /// Torque one motor needs to accelerate at the fast-run acceleration
     /// (half the mass's force at the wheel, and the rotor), mN·m.
     pub accel_torque_mn_m: f64,
-    /// The pull-out torque at the fast-run top speed, mN·m.
+    /// The pull-out torque at the fast-run sprint speed, mN·m.
     pub top_speed_pull_out_mn_m: f64,
     /// The fastest step rate at which that torque is the grip margin's
     /// share of the pull-out torque, steps/s.
@@ -908,7 +908,7 @@ pub fn profile_limits(robot: &Robot, name: &str, f: &FirmwareParams) -> ProfileL
         fast_turn_m_s2: lateral(f.fast_turn_speed, fast),
         turn_speed_at_margin: speed_at_margin,
         accel_torque_mn_m: torque * 1000.0,
-        top_speed_pull_out_mn_m: motor.pull_out(f.fast_top_speed as f64) * 1000.0,
+        top_speed_pull_out_mn_m: motor.pull_out(f.fast_sprint_speed as f64) * 1000.0,
         top_speed_at_margin: top_at_margin,
     }
 }
