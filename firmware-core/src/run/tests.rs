@@ -814,26 +814,37 @@ fn a_fast_run_too_turns_back_what_its_corrections_turned_it_by_beyond_their_mean
     assert_eq!(steered_at(SIDE_NONE, 330), 11);
 }
 
-#[test]
-fn a_fast_runs_staircase_turns_at_its_staircase_speed_and_its_other_turns_at_its_turn_speed() {
-    // The fast profile's clothoids at 500 steps/s, a staircase's at 480:
-    // a right turn with three cells before and after it, then a left one
-    // with one cell after it (the next turn follows at once).
-    let cfg = Config {
-        fast_accel: 4370,
-        fast_top_speed: 1000,
-        fast_turn_speed: 500,
-        fast_stair_turn_speed: 480,
-        fast_clothoid_turns: true,
-        yaw_half_period_us: 46_200,
-        ..THESIS
-    };
-    let tables = Tables::new(&cfg);
-    let mut fw = corridor_firmware_of(cfg, &tables);
+/// Fast runs in clothoids at 500 steps/s, a staircase's at 480, on the
+/// grip margin's acceleration, straights to 1000 steps/s.
+const CLOTHOID_RUNS: Config = Config {
+    fast_accel: 4370,
+    fast_top_speed: 1000,
+    fast_sprint_speed: 1000,
+    fast_turn_speed: 500,
+    fast_stair_turn_speed: 480,
+    fast_clothoid_turns: true,
+    yaw_half_period_us: 46_200,
+    ..THESIS
+};
+
+/// A firmware with the constants `cfg` in a fast run, at a cell edge
+/// after three cells of straight.
+fn in_a_fast_run(cfg: Config, tables: &Tables) -> Firmware<'_> {
+    let mut fw = corridor_firmware_of(cfg, tables);
     fw.state = RunState::FastRun;
     fw.fast_table = true;
     fw.place = Place::Edge;
     fw.last_cells = 3;
+    fw
+}
+
+#[test]
+fn a_fast_runs_staircase_turns_at_its_staircase_speed_and_its_other_turns_at_its_turn_speed() {
+    // A right turn with three cells before and after it, then a left one
+    // with one cell after it (the next turn follows at once).
+    let cfg = CLOTHOID_RUNS;
+    let tables = Tables::new(&cfg);
+    let mut fw = in_a_fast_run(cfg, &tables);
     let turn = tables.fast.index_for(cfg.timer_hz, 500);
     let stair = tables.fast.index_for(cfg.timer_hz, 480);
     assert!(stair < turn);
@@ -882,21 +893,12 @@ fn a_fast_straight_goes_past_the_top_speed_only_as_far_as_a_cell_of_cruise_is_le
     // Straights top out at 1000 steps/s and sprint to 1400; each is
     // entered out of a clothoid at 500 steps/s and ends at the next one's.
     let cfg = Config {
-        fast_accel: 4370,
-        fast_top_speed: 1000,
         fast_sprint_speed: 1400,
-        fast_turn_speed: 500,
         fast_stair_turn_speed: 500,
-        fast_clothoid_turns: true,
-        yaw_half_period_us: 46_200,
-        ..THESIS
+        ..CLOTHOID_RUNS
     };
     let tables = Tables::new(&cfg);
-    let mut fw = corridor_firmware_of(cfg, &tables);
-    fw.state = RunState::FastRun;
-    fw.fast_table = true;
-    fw.place = Place::Edge;
-    fw.last_cells = 3;
+    let mut fw = in_a_fast_run(cfg, &tables);
     let index = |speed| tables.fast.index_for(cfg.timer_hz, speed);
     let (top, sprint, turn) = (index(1000), index(1400), index(500));
     let cell = fw.steps(cfg.cell_mm as u64 * 1000);
