@@ -245,7 +245,7 @@ fn validate_states_each_profiles_use_of_the_grip_margin_and_the_motor() {
     assert!((l.accel_torque_mn_m - torque * 1000.0).abs() < 1e-6);
     // The curve's 75 mN·m at 1000 steps/s, and its share at the margin:
     // 2 × 16.3 mN·m is met up to 2080 steps/s (35 at 2000, 22 at 2500).
-    assert!((l.top_speed_pull_out_mn_m - 75.0).abs() < 1e-9);
+    assert!((l.sprint_pull_out_mn_m - 75.0).abs() < 1e-9);
     let at = 2000.0 + (35.0 - 2.0 * torque * 1000.0) / (13.0 / 500.0);
     assert!(
         (l.top_speed_at_margin - at).abs() <= 10.0,

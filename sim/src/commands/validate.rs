@@ -129,7 +129,7 @@ fn print_checks(robot: &Robot, v: &Validation, failures: &[String]) {
             l.turn_speed_at_margin,
             robot.profiles[&l.name].fast_sprint_speed,
             l.accel_torque_mn_m,
-            l.top_speed_pull_out_mn_m,
+            l.sprint_pull_out_mn_m,
             l.top_speed_at_margin
         );
     }

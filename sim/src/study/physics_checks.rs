@@ -875,7 +875,7 @@ pub struct ProfileLimits {
     /// (half the mass's force at the wheel, and the rotor), mN·m.
     pub accel_torque_mn_m: f64,
     /// The pull-out torque at the fast-run sprint speed, mN·m.
-    pub top_speed_pull_out_mn_m: f64,
+    pub sprint_pull_out_mn_m: f64,
     /// The fastest step rate at which that torque is the grip margin's
     /// share of the pull-out torque, steps/s.
     pub top_speed_at_margin: f64,
@@ -908,7 +908,7 @@ pub fn profile_limits(robot: &Robot, name: &str, f: &FirmwareParams) -> ProfileL
         fast_turn_m_s2: lateral(f.fast_turn_speed, fast),
         turn_speed_at_margin: speed_at_margin,
         accel_torque_mn_m: torque * 1000.0,
-        top_speed_pull_out_mn_m: motor.pull_out(f.fast_sprint_speed as f64) * 1000.0,
+        sprint_pull_out_mn_m: motor.pull_out(f.fast_sprint_speed as f64) * 1000.0,
         top_speed_at_margin: top_at_margin,
     }
 }
