@@ -3,8 +3,9 @@
 //! The flood is a breadth-first search run a whole frontier at a time on
 //! bit rows: each maze row is one `u32`, so one level of the search is a few
 //! shifts and masks per row. It needs no queue (two 128-byte frontiers on the
-//! stack) and costs O(levels × rows + cells) per fill, which keeps the
-//! firmware inside the LM3S615's 8 KiB.
+//! stack), which keeps the firmware inside the LM3S615's 8 KiB. A level
+//! advances only the rows its frontier is in and their neighbours, so a
+//! fill costs O(levels × rows touched + cells).
 
 use crate::maze::{Cell, CellSet, Dir, MAX_CELLS, MAX_SIDE, Maze, Rel, Side};
 use crate::work::Work;
@@ -125,20 +126,46 @@ impl StepMap {
             frontier.set_row(y, sources.row(y) & inside);
             seen.set_row(y, frontier.row(y) | blocked.row(y));
         }
+        let inside_rows = if h == MAX_SIDE {
+            u32::MAX
+        } else {
+            (1u32 << h) - 1
+        };
         let mut step: u16 = 0;
         let mut work = Work {
             rows: 0,
             cells: (w * h) as u32,
             straights: 0,
         };
-        while !frontier.is_empty() {
-            for cell in frontier.iter() {
-                self.steps[cell.index()] = step;
-                work.cells += 1;
+        // Rows of the frontier holding a cell (bit y: row y). The frontier
+        // and the next one take turns in two sets; only the rows in
+        // `active` (and their neighbours) are ever read or written, so a
+        // level touches no other row.
+        let mut active = (0..h).fold(0u32, |a, y| a | ((frontier.row(y) != 0) as u32) << y);
+        let mut sets = [frontier, CellSet::new()];
+        while active != 0 {
+            let [a, b] = &mut sets;
+            let (frontier, next) = if step.is_multiple_of(2) { (a, b) } else { (b, a) };
+            let mut live = active;
+            while live != 0 {
+                let y = live.trailing_zeros() as usize;
+                live &= live - 1;
+                let mut bits = frontier.row(y);
+                while bits != 0 {
+                    let x = bits.trailing_zeros() as usize;
+                    bits &= bits - 1;
+                    self.steps[y * MAX_SIDE + x] = step;
+                    work.cells += 1;
+                }
             }
-            work.rows += h as u32;
-            let mut next = CellSet::new();
-            for y in 0..h {
+            // Only a frontier row and its neighbours can gain cells.
+            let mut rows = (active | active << 1 | active >> 1) & inside_rows;
+            work.rows += rows.count_ones();
+            let was = active;
+            active = 0;
+            while rows != 0 {
+                let y = rows.trailing_zeros() as usize;
+                rows &= rows - 1;
                 let cur = frontier.row(y);
                 let mut bits = ((cur & east[y]) << 1) | ((cur >> 1) & east[y]);
                 if y > 0 {
@@ -150,8 +177,14 @@ impl StepMap {
                 bits &= inside & !seen.row(y);
                 next.set_row(y, bits);
                 seen.set_row(y, seen.row(y) | bits);
+                active |= ((bits != 0) as u32) << y;
             }
-            frontier = next;
+            // Emptied, the frontier's set holds the level after next.
+            let mut clear = was;
+            while clear != 0 {
+                frontier.set_row(clear.trailing_zeros() as usize, 0);
+                clear &= clear - 1;
+            }
             step += 1;
         }
         self.work.add(work);
@@ -281,6 +314,27 @@ mod tests {
         // Around the blocked column: up 31, across, down again.
         assert_eq!(map.get(Cell::new(2, 0)), 31 + 2 + 31);
         assert_eq!(map.get(Cell::new(1, 5)), UNREACHABLE);
+    }
+
+    #[test]
+    fn a_flood_advances_only_the_rows_its_frontier_touches() {
+        // A corridor along the bottom row of a 32 × 32 maze: each of its
+        // 32 levels advances that row and the one above it, not all 32
+        // (a search decision on a 32 × 32 maze floods a few hundred
+        // levels; at every row each, it outlasted its eight steps).
+        let maze = Maze::new(32, 32).unwrap();
+        let mut src = CellSet::new();
+        src.insert(Cell::new(0, 0));
+        let mut blocked = CellSet::new();
+        for y in 1..32 {
+            blocked.set_row(y, u32::MAX);
+        }
+        let mut map = StepMap::new();
+        map.flood(&maze, &src, Unknown::Open, &blocked);
+        assert_eq!(map.get(Cell::new(31, 0)), 31);
+        assert_eq!(map.get(Cell::new(31, 1)), UNREACHABLE);
+        assert_eq!(map.work().rows, 32 * 2);
+        assert_eq!(map.work().cells, 32 * 32 + 32);
     }
 
     #[test]

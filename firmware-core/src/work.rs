@@ -5,8 +5,8 @@
 /// Work done since power-up, by kind; each counter wraps.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Work {
-    /// Flood levels times maze rows: one frontier row advanced (a few
-    /// shifts and masks on one `u32`).
+    /// Rows a flood level advanced (a frontier row and its neighbours),
+    /// summed over the levels: a few shifts and masks on one `u32` each.
     pub rows: u32,
     /// Cells handled one at a time: a flood's wall scan and step writes,
     /// a time plan's scan for its cheapest state.

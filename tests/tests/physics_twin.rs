@@ -151,9 +151,8 @@ fn a_half_size_maze_is_driven_at_the_robots_classic_pitch() {
     };
     let file = mazefile::read(&dir.join("japan2024hef.txt")).unwrap();
     assert_eq!((file.maze.width(), file.maze.height()), (32, 32));
-    // The thesis profile's search, at 200 steps/s: the fast profile's, at
-    // 400, gets further and presses on a wall 738 s in (docs/physics.md,
-    // "Over the competition mazes").
+    // The thesis profile's search, at 200 steps/s (the fast profile's is
+    // the next test).
     let mut loaded = scene::builtin();
     loaded.maze = file;
     loaded.scene.profile = "thesis".into();
@@ -173,6 +172,38 @@ fn a_half_size_maze_is_driven_at_the_robots_classic_pitch() {
         .map(|p| p.x.max(p.y))
         .fold(0.0, f64::max);
     assert!(far > 16.0 * 0.18, "the mouse went {far:.2} m out");
+}
+
+#[test]
+fn a_half_size_search_decides_in_time_at_the_fast_profiles_speed() {
+    // A search decision floods a 32 × 32 maze several times. At 400 steps/s
+    // its eight steps of look-ahead are 20 ms: when every flood level
+    // advanced all 32 rows, the decisions of the optimal search's late
+    // phase took 20 ms, the motors ran dry, stopped dead, and the mouse
+    // pressed on a wall 738 s in. Now the floods advance only the rows
+    // their frontiers touch (docs/physics.md, "MCU time").
+    let Some(dir) = mousetwin_tests::shared_mazes("halfsize") else {
+        return;
+    };
+    let mut loaded = scene::builtin();
+    loaded.maze = mazefile::read(&dir.join("japan2024hef.txt")).unwrap();
+    assert_eq!(loaded.scene.profile, "fast");
+    let r = twin::run(&loaded).unwrap();
+    assert_eq!(r.mcu.stalls, 0, "{:?}", r.mcu);
+    assert!(
+        r.mcu.smallest_margin_ms.is_some_and(|m| m > 2.0),
+        "{:?}",
+        r.mcu
+    );
+    assert_eq!((r.contacts, r.lost_steps, r.touches), (0, 0, 0));
+    // The search proves the maze (back at the start 874 s in, too late in
+    // the 15 minutes for the firmware to begin a fast run).
+    assert_eq!(r.outcome, Some("solved"));
+    assert!(
+        matches!(r.failure.as_deref(), None | Some("no fast run was made")),
+        "{:?}",
+        r.failure
+    );
 }
 
 /// Counts the `turn:` events a run logs.
