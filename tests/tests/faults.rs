@@ -19,6 +19,24 @@ fn run(faults: Faults, touches: u8) -> TwinReport {
     twin::run(&with(faults, touches)).unwrap()
 }
 
+/// `loaded` run once with each of the sensors' `seeds`, in parallel: a
+/// run under faults is chaotic, and one seed is one draw.
+fn over_seeds(loaded: &Loaded, seeds: &[u64]) -> Vec<TwinReport> {
+    std::thread::scope(|s| {
+        let runs: Vec<_> = seeds
+            .iter()
+            .map(|&seed| {
+                s.spawn(move || {
+                    let mut loaded = loaded.clone();
+                    loaded.scene.seed = seed;
+                    twin::run(&loaded).unwrap()
+                })
+            })
+            .collect();
+        runs.into_iter().map(|h| h.join().unwrap()).collect()
+    })
+}
+
 /// The competition went as without faults: solved, a fast run on the
 /// plan, no wall touched, the firmware's map right wherever it knows it.
 fn assert_clean(r: &TwinReport) {
@@ -174,19 +192,7 @@ fn a_diagonal_receiver_stuck_on_never_puts_the_mouse_into_a_wall() {
     // own stop. (Over 12 seeds of the sensors' noise: 11 clean, one stuck;
     // in 4 a swing of 7° at a decision put a wall into the map that is not
     // in the maze; docs/faults.md.)
-    let reports: Vec<TwinReport> = std::thread::scope(|s| {
-        let runs: Vec<_> = [2013, 1, 2, 3]
-            .map(|seed| {
-                s.spawn(move || {
-                    let mut loaded = with(stuck("U2", true, 20.0), 0);
-                    loaded.scene.seed = seed;
-                    twin::run(&loaded).unwrap()
-                })
-            })
-            .into_iter()
-            .collect();
-        runs.into_iter().map(|h| h.join().unwrap()).collect()
-    });
+    let reports = over_seeds(&with(stuck("U2", true, 20.0), 0), &[2013, 1, 2, 3]);
     for r in &reports {
         assert!(r.injected.stuck_samples > 0);
         assert_eq!(r.contacts, 0, "{:?}", r.failure);
@@ -403,28 +409,15 @@ fn one_burst_in_five_lost_on_a_corridor_without_posts_leaves_the_search_clean() 
     let Some(dir) = mousetwin_tests::shared_mazes("classic") else {
         return;
     };
-    let maze = mousetwin::mazefile::read(&dir.join("japan2013ef.txt")).unwrap();
-    let reports: Vec<TwinReport> = std::thread::scope(|s| {
-        let runs: Vec<_> = [2013, 1, 2, 3]
-            .map(|seed| {
-                let maze = maze.clone();
-                s.spawn(move || {
-                    let mut loaded = with(
-                        Faults {
-                            ir_dropout: 0.2,
-                            ..Faults::default()
-                        },
-                        0,
-                    );
-                    loaded.maze = maze;
-                    loaded.scene.seed = seed;
-                    twin::run(&loaded).unwrap()
-                })
-            })
-            .into_iter()
-            .collect();
-        runs.into_iter().map(|h| h.join().unwrap()).collect()
-    });
+    let mut loaded = with(
+        Faults {
+            ir_dropout: 0.2,
+            ..Faults::default()
+        },
+        0,
+    );
+    loaded.maze = mousetwin::mazefile::read(&dir.join("japan2013ef.txt")).unwrap();
+    let reports = over_seeds(&loaded, &[2013, 1, 2, 3]);
     for r in &reports {
         assert!(r.injected.dropouts > 100_000, "{:?}", r.injected);
         let search = r.runs.iter().find(|run| run.kind == "search");
