@@ -145,7 +145,11 @@ impl StepMap {
         let mut sets = [frontier, CellSet::new()];
         while active != 0 {
             let [a, b] = &mut sets;
-            let (frontier, next) = if step.is_multiple_of(2) { (a, b) } else { (b, a) };
+            let (frontier, next) = if step.is_multiple_of(2) {
+                (a, b)
+            } else {
+                (b, a)
+            };
             let mut live = active;
             while live != 0 {
                 let y = live.trailing_zeros() as usize;
