@@ -31,9 +31,18 @@ fn hold(sensor: usize) -> u8 {
 /// reported it among them), and reads missing it that drop the change.
 const EDGE_READS: u8 = 2;
 
-/// How far, µm, a position fix may move the cell edge (or the front wall's
-/// near level the stop) from where the odometer puts it.
+/// How far, µm, a position fix may move the cell edge from where the
+/// odometer puts it.
 const FIX_MOST_UM: i64 = 15_000;
+
+/// How far, µm, the front wall's near level may move a stop from where
+/// the odometer puts it. The level (60 mm) shows 31 mm before the centre,
+/// 59 mm into the half-cell stop: a receiver stuck on reads it as the
+/// stop begins, 59 mm early, and is not believed. A mouse up to 40 mm off
+/// its count is put right (at 20 % dropouts searches came to dead ends
+/// 17 mm ahead of it, beyond the 15 mm a post's fix may move an edge,
+/// stopped 24 mm past the centre and turned about into the walls).
+const STOP_FIX_MOST_UM: i64 = 40_000;
 
 /// How far, µm, a position fix may move the cell edge within half a cell
 /// of the one before it on the same straight.
@@ -609,13 +618,12 @@ impl Firmware<'_> {
         let moved = self.odometer.wrapping_sub(p.odometer) as i64 * step;
         let left_now = p.distance_um as i64 * 1000 - moved;
         if p.stop {
-            // Within FIX_MOST_UM of where the odometer puts the stop, as
-            // a post's fix is of its edge: a front receiver
-            // stuck on, or a glint, reads the near level at once, and
-            // taken, it stopped the mouse 59 mm short of the centre it
-            // then turned about in, lost.
+            // Within STOP_FIX_MOST_UM of where the odometer puts the
+            // stop: a front receiver stuck on, or a glint, reads the near
+            // level at once, and taken, it stopped the mouse 59 mm short
+            // of the centre it then turned about in, lost.
             let left_nm = self.drives[0].remaining() as i64 * step;
-            if (left_now - left_nm).abs() > FIX_MOST_UM * 1000 {
+            if (left_now - left_nm).abs() > STOP_FIX_MOST_UM * 1000 {
                 return;
             }
             let left = ((left_now.max(0) + step / 2) / step).max(1) as u32;

@@ -635,7 +635,7 @@ fn dead_end_stop(near_from: i64) -> i64 {
 }
 
 #[test]
-fn the_front_walls_near_level_moves_the_stop_by_at_most_15_mm() {
+fn the_front_walls_near_level_moves_the_stop_by_at_most_40_mm() {
     // The centre of (0, 1) is 229 steps out; the near level (60 mm) comes
     // on 31 mm (39.5 steps) before it.
     let on_time = dead_end_stop(190);
@@ -645,6 +645,13 @@ fn the_front_walls_near_level_moves_the_stop_by_at_most_15_mm() {
     assert!(
         (on_time - 15..=on_time - 11).contains(&early),
         "stopped at {early}"
+    );
+    // 25 mm early (32 steps; a post's fix may move an edge by 15 mm): so
+    // does it.
+    let far_off = dead_end_stop(158);
+    assert!(
+        (on_time - 34..=on_time - 30).contains(&far_off),
+        "stopped at {far_off}"
     );
     // A receiver stuck on reads it at once, 59 mm early: ignored, the
     // stop is where the odometer puts it (taken, it stopped the mouse
