@@ -189,9 +189,9 @@ fn a_diagonal_receiver_stuck_on_never_puts_the_mouse_into_a_wall() {
     // this costs (up to 12°, which mislocalised the session-6 firmware on
     // its way back) are taken out at the post lines: no wall is touched,
     // and the competition ends clean or with the firmware at rest by its
-    // own stop. (Over 12 seeds of the sensors' noise: 11 clean, one stuck;
-    // in 4 a swing of 7° at a decision put a wall into the map that is not
-    // in the maze; docs/faults.md.)
+    // own stop. (Over 12 seeds of the sensors' noise: 9 clean, 3 stuck at
+    // rest; in 3 a swing of 7° at a decision put a wall into the map that
+    // is not in the maze; docs/faults.md.)
     let reports = over_seeds(&with(stuck("U2", true, 20.0), 0), &[2013, 1, 2, 3]);
     for r in &reports {
         assert!(r.injected.stuck_samples > 0);
