@@ -184,22 +184,17 @@ fn a_wall_receiver_that_sticks_during_the_search_mostly_stops_the_mouse_safely()
 #[test]
 fn a_diagonal_receiver_stuck_on_never_puts_the_mouse_into_a_wall() {
     // A stuck "too close on the left" is believed only while the left
-    // wall reads near, so the mouse rides 8 mm right of the centre line,
-    // where the left wall reads far and pulls it back. The heading swings
-    // this costs (up to 12°, which mislocalised the session-6 firmware on
-    // its way back) are taken out at the post lines: no wall is touched,
-    // and the competition ends clean or with the firmware at rest by its
-    // own stop. (Over 12 seeds of the sensors' noise: 9 clean, 3 stuck at
-    // rest; in 3 a swing of 7° at a decision put a wall into the map that
-    // is not in the maze; docs/faults.md.)
+    // wall reads near, so the mouse rode 8 mm right of the centre line,
+    // where the left wall reads far and pulls it back, its heading
+    // swinging by up to 10°: in 3 of 12 seeds of the sensors' noise a wall
+    // went into the map that is not in the maze, and 3 ended stuck. Now
+    // the diagonal is found stuck after a cell and a half of the search's
+    // straight and read no more: the run is clean and the map right, on
+    // all 12 (docs/faults.md).
     let reports = over_seeds(&with(stuck("U2", true, 20.0), 0), &[2013, 1, 2, 3]);
     for r in &reports {
         assert!(r.injected.stuck_samples > 0);
-        assert_eq!(r.contacts, 0, "{:?}", r.failure);
-        match r.failure {
-            None => assert_eq!(r.fast_path_followed, Some(true)),
-            Some(_) => assert_stopped_safely(r, &["lost", "stuck"]),
-        }
+        assert_clean(r);
     }
 }
 

@@ -145,6 +145,10 @@ pub struct Firmware<'t> {
     steered: i8,
     /// The corrections to one side since the mouse left its line.
     episode: sensing::Episode,
+    /// Each diagonal (left, right): the odometer where it began reading
+    /// "close" without a break on this straight at speed, and whether it
+    /// has been found stuck (then it is not read again this competition).
+    diagonals: [(Option<u32>, bool); 2],
     decide_now: bool,
     next_move: Option<Move>,
     /// Cells of the move queued last: the straight before the next turn.
@@ -250,6 +254,7 @@ impl<'t> Firmware<'t> {
             request: (0, 0),
             steered: 0,
             episode: sensing::Episode::default(),
+            diagonals: [(None, false); 2],
             aligned: false,
             residual_nm: 0,
             facing_out: false,

@@ -56,6 +56,14 @@ const AGREE_UM: i64 = 8_000;
 /// to take out what its turns leave.
 pub(super) const STEER_MOST: i8 = 8;
 
+/// Left wheel steps of straight at speed (a cell and a half) over which a
+/// diagonal that reads "close" in every steady read is taken to be stuck.
+/// It reads close only with the mouse 8 mm or more off its line toward
+/// that wall (97.6 mm to the wall's face along the beam on the line,
+/// against its 86.3 mm), which the posture takes out within a cell; a
+/// front wall closes the last 60 mm of a straight.
+const DIAGONAL_STUCK_STEPS: u32 = 344;
+
 /// Most posture corrections owed to a heading at once (5°): a measured
 /// heading beyond it is not one post line (see `measure_heading`), and an
 /// [`Episode`] turns back at most that much.
@@ -276,8 +284,13 @@ impl Firmware<'_> {
         // are half a cell, without posture as the thesis drove them).
         let stop = self.fast_table && self.both(|s| s.is(Straight::Stop));
         if !stop && !self.both(|s| s.at_speed()) {
+            // A run of "close" is counted on one straight at speed.
+            for d in &mut self.diagonals {
+                d.0 = None;
+            }
             return;
         }
+        let steady = self.trust_diagonals(steady);
         // Both runs read the receivers steady: a burst lost hides no
         // level, where a near level lost would read "too far" and steer
         // the mouse off its line (docs/faults.md, "Dropouts in the
@@ -339,6 +352,30 @@ impl Firmware<'_> {
                 self.episode.steered = self.episode.steered.saturating_add(want);
             }
         }
+    }
+
+    /// `steady` with a diagonal found stuck read as never close. A
+    /// diagonal that reads "close" in every steady read over
+    /// [`DIAGONAL_STUCK_STEPS`] of a search's straight is found stuck:
+    /// believed, a stuck one rode the mouse 8 mm off its line, its heading
+    /// swinging by up to 10°, and walls were read into the map that are
+    /// not there. Only the search looks: a fast run's posture is held to
+    /// [`STEER_MOST`], and on 9 of the 415 classic mazes a healthy diagonal
+    /// read close over a cell and a half of a fast run's straight.
+    fn trust_diagonals(&mut self, mut steady: [u8; SENSORS]) -> [u8; SENSORS] {
+        for (k, sensor) in [(0, 1), (1, 3)] {
+            let (since, stuck) = &mut self.diagonals[k];
+            if steady[sensor] & DIAG_CLOSE == 0 || self.fast_table {
+                *since = None;
+            } else {
+                let from = *since.get_or_insert(self.odometer);
+                *stuck |= self.odometer.wrapping_sub(from) > DIAGONAL_STUCK_STEPS;
+            }
+            if *stuck {
+                steady[sensor] = 0;
+            }
+        }
+        steady
     }
 
     /// Counts the corrections of an [`Episode`]; when the receivers say

@@ -948,3 +948,31 @@ fn a_fast_straight_goes_past_the_top_speed_only_as_far_as_a_cell_of_cruise_is_le
     let cruise = steps - 2 * (two - turn) as u32;
     assert!(cruise >= cell && cruise < cell + 3, "{cruise} of {cell}");
 }
+
+#[test]
+fn a_diagonal_that_reads_close_for_a_cell_and_a_half_is_no_longer_believed() {
+    // In a corridor with both side walls near, a left diagonal stuck on
+    // "close" is believed: the mouse is steered right at every gap (the
+    // mock's walls do not move with it). After a cell and a half of
+    // straight (344 steps) it is found stuck and steers it no more.
+    let tables = Tables::new(&THESIS);
+    let steered_at = |close: core::ops::Range<i64>, step: i64| {
+        let seen = |s: i64| {
+            let mut c = codes(CORRIDOR);
+            if close.contains(&s) {
+                c[1] |= crate::board::DIAG_CLOSE;
+            }
+            c
+        };
+        let (_, hw) = drive_seeing(&tables, seen, |_, hw| {
+            between_steps(hw) && hw.steps[0] >= step
+        });
+        hw.steps[0] - hw.steps[1]
+    };
+    let stuck = |step| steered_at(0..i64::MAX, step);
+    // Believed over the first 300 steps.
+    assert!(stuck(300) >= 20, "{}", stuck(300));
+    assert!(stuck(300) > stuck(200) && stuck(200) > stuck(100));
+    // Then never again (the heading owed turns some of it back).
+    assert!(stuck(600) <= stuck(400) && stuck(400) <= stuck(300));
+}
