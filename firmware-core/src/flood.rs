@@ -96,11 +96,7 @@ impl StepMap {
     /// side, with unknown sides taken as `unknown` says.
     pub fn flood(&mut self, maze: &Maze, sources: &CellSet, unknown: Unknown, blocked: &CellSet) {
         let (w, h) = (maze.width(), maze.height());
-        let inside = if w == MAX_SIDE {
-            u32::MAX
-        } else {
-            (1u32 << w) - 1
-        };
+        let inside = low_bits(w);
         // Passable sides: east[y] bit x joins (x, y)-(x+1, y); north[y] bit x
         // joins (x, y)-(x, y+1).
         let mut east = [0u32; MAX_SIDE];
@@ -126,11 +122,7 @@ impl StepMap {
             frontier.set_row(y, sources.row(y) & inside);
             seen.set_row(y, frontier.row(y) | blocked.row(y));
         }
-        let inside_rows = if h == MAX_SIDE {
-            u32::MAX
-        } else {
-            (1u32 << h) - 1
-        };
+        let inside_rows = low_bits(h);
         let mut step: u16 = 0;
         let mut work = Work {
             rows: 0,
@@ -150,26 +142,18 @@ impl StepMap {
             } else {
                 (b, a)
             };
-            let mut live = active;
-            while live != 0 {
-                let y = live.trailing_zeros() as usize;
-                live &= live - 1;
-                let mut bits = frontier.row(y);
-                while bits != 0 {
-                    let x = bits.trailing_zeros() as usize;
-                    bits &= bits - 1;
+            for y in ones(active) {
+                for x in ones(frontier.row(y)) {
                     self.steps[y * MAX_SIDE + x] = step;
                     work.cells += 1;
                 }
             }
             // Only a frontier row and its neighbours can gain cells.
-            let mut rows = (active | active << 1 | active >> 1) & inside_rows;
+            let rows = (active | active << 1 | active >> 1) & inside_rows;
             work.rows += rows.count_ones();
             let was = active;
             active = 0;
-            while rows != 0 {
-                let y = rows.trailing_zeros() as usize;
-                rows &= rows - 1;
+            for y in ones(rows) {
                 let cur = frontier.row(y);
                 let mut bits = ((cur & east[y]) << 1) | ((cur >> 1) & east[y]);
                 if y > 0 {
@@ -184,10 +168,8 @@ impl StepMap {
                 active |= ((bits != 0) as u32) << y;
             }
             // Emptied, the frontier's set holds the level after next.
-            let mut clear = was;
-            while clear != 0 {
-                frontier.set_row(clear.trailing_zeros() as usize, 0);
-                clear &= clear - 1;
+            for y in ones(was) {
+                frontier.set_row(y, 0);
             }
             step += 1;
         }
@@ -223,6 +205,26 @@ impl StepMap {
                     .is_some_and(|n| self.get(n) == here - 1)
         })
     }
+}
+
+/// A mask of the lowest `n` bits (`n` ≤ 32): a maze's columns or rows.
+fn low_bits(n: usize) -> u32 {
+    if n >= MAX_SIDE {
+        u32::MAX
+    } else {
+        (1u32 << n) - 1
+    }
+}
+
+/// The set bits of `mask`, lowest first: a row's cells, a level's rows.
+fn ones(mut mask: u32) -> impl Iterator<Item = usize> {
+    core::iter::from_fn(move || {
+        (mask != 0).then(|| {
+            let i = mask.trailing_zeros() as usize;
+            mask &= mask - 1;
+            i
+        })
+    })
 }
 
 #[cfg(test)]

@@ -398,8 +398,8 @@ fn one_burst_in_five_lost_on_a_corridor_without_posts_leaves_the_search_clean() 
     // crashed 17 s in. Read steady and made as lags, they leave the search
     // run to the goal clean, whatever the dropouts' stream. (What comes
     // after it, the exploring and the fast run, is clean at 20 % in about
-    // 19 runs of 20 over the classic mazes, and on this maze too: a change
-    // of a microsecond in the main loop's timing moves which ones;
+    // 19 runs of 20 over the classic mazes, and in about 5 of 6 on this
+    // maze: a change in the main loop's timing moves which ones;
     // docs/faults.md, "Dropouts over many seeds".)
     let Some(dir) = mousetwin_tests::shared_mazes("classic") else {
         return;

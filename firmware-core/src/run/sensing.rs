@@ -39,7 +39,7 @@ const FIX_MOST_UM: i64 = 15_000;
 /// the odometer puts it. The level (60 mm) shows 31 mm before the centre,
 /// 59 mm into the half-cell stop: a receiver stuck on reads it as the
 /// stop begins, 59 mm early, and is not believed. A mouse up to 40 mm off
-/// its count is put right (at 20 % dropouts searches came to dead ends
+/// its count is put right (at 20 % dropouts a search came to a dead end
 /// 17 mm ahead of it, beyond the 15 mm a post's fix may move an edge,
 /// stopped 24 mm past the centre and turned about into the walls).
 const STOP_FIX_MOST_UM: i64 = 40_000;
@@ -60,8 +60,9 @@ pub(super) const STEER_MOST: i8 = 8;
 /// diagonal that reads "close" in every steady read is taken to be stuck.
 /// It reads close only with the mouse 8 mm or more off its line toward
 /// that wall (97.6 mm to the wall's face along the beam on the line,
-/// against its 86.3 mm), which the posture takes out within a cell; a
-/// front wall closes the last 60 mm of a straight.
+/// against its 86.3 mm), or with a front wall near; over the classic
+/// mazes, with and without 20 % dropouts, no search's healthy diagonal
+/// read close that long.
 const DIAGONAL_STUCK_STEPS: u32 = 344;
 
 /// Most posture corrections owed to a heading at once (5°): a measured
