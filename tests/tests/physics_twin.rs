@@ -45,6 +45,15 @@ fn the_default_scene_searches_and_makes_a_clean_fast_run_on_the_plan() {
         "{} s, bound {bound} s",
         fast.time_s
     );
+    // Nor the least time at the limits the firmware's motion comes from
+    // (the grip margin's share of the grip and the pull-out torque),
+    // which is slower than physics' bound.
+    let envelope = fast.margin_bound_s.expect("and its envelope");
+    assert!(
+        envelope > bound && fast.time_s > envelope,
+        "{} s, envelope {envelope} s, bound {bound} s",
+        fast.time_s
+    );
 }
 
 #[test]

@@ -91,6 +91,11 @@ impl Batch {
                 "clean mazes: fast run over its bound median {median:.2}×, p90 {p90:.2}×; median search speed {v:.3} m/s"
             );
         }
+        if let Some([median, p90]) = s.over_envelope {
+            eprintln!(
+                "clean mazes: fast run over the bound at the grip margin (the firmware's own envelope) median {median:.2}×, p90 {p90:.2}×"
+            );
+        }
         eprintln!(
             "main loop: the longest pass {:.2} ms, smallest deadline margin {}, stalls in {} mazes",
             s.longest_pass_ms,

@@ -76,7 +76,7 @@ impl Run {
         if self.json {
             println!("{}", serde_json::to_string_pretty(&r)?);
         } else {
-            print_twin(&r);
+            print_twin(&r, loaded.robot.grip_margin);
             if self.turns {
                 print_turns(&r.turns);
             }
@@ -90,7 +90,7 @@ impl Run {
 }
 
 /// The report as a table of runs and a summary.
-fn print_twin(r: &TwinReport) {
+fn print_twin(r: &TwinReport, grip_margin: f64) {
     println!(
         "maze: {}  robot: {}  algorithm: {}  seed: {}",
         r.maze, r.robot, r.algorithm, r.seed
@@ -129,6 +129,13 @@ fn print_twin(r: &TwinReport) {
             run.time_s,
             run.time_s / bound
         );
+        if let Some(envelope) = run.margin_bound_s {
+            println!(
+                "     at the grip margin ({:.2} of the grip and pull-out torque) the bound is {envelope:.2} s: {:.2}× the firmware's own envelope",
+                grip_margin,
+                run.time_s / envelope
+            );
+        }
     }
     println!(
         "maze time {:.2} s; search outcome: {}; best score {}",

@@ -73,6 +73,9 @@ pub struct RunLine {
     /// A fast run's bound: the least time physics allows on its path, s.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub bound_s: Option<f64>,
+    /// The same at the robot's grip margin: the firmware's own envelope, s.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub margin_bound_s: Option<f64>,
 }
 
 /// One maze's result.
@@ -131,6 +134,7 @@ fn run_line(r: &RunReport) -> RunLine {
         turns: r.turns,
         score_s: r.score_s,
         bound_s: r.bound_s,
+        margin_bound_s: r.margin_bound_s,
     }
 }
 
@@ -288,6 +292,9 @@ pub struct Summary {
     /// The clean mazes' last fast run over its bound: median and 90th
     /// percentile.
     pub over_bound: Option<[f64; 2]>,
+    /// The same over the bound at the robot's grip margin (the
+    /// firmware's own envelope).
+    pub over_envelope: Option<[f64; 2]>,
     /// The clean mazes' median search speed (cells × pitch over the
     /// search run's time), m/s.
     pub median_search_m_s: Option<f64>,
@@ -355,7 +362,7 @@ impl Summary {
         };
         let mean = |v: Vec<f64>| (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64);
         let (mut search, mut fast) = (Vec::new(), Vec::new());
-        let (mut ratios, mut speeds) = (Vec::new(), Vec::new());
+        let (mut ratios, mut envelope, mut speeds) = (Vec::new(), Vec::new(), Vec::new());
         for l in lines {
             s.simulated_s += l.maze_time_s;
             s.stalled += (l.mcu.stalls > 0) as usize;
@@ -374,6 +381,7 @@ impl Summary {
                         let last_fast = l.runs.iter().rfind(|r| r.kind == "fast");
                         fast.extend(last_fast.map(|r| r.time_s));
                         ratios.extend(last_fast.and_then(|r| Some(r.time_s / r.bound_s?)));
+                        envelope.extend(last_fast.and_then(|r| Some(r.time_s / r.margin_bound_s?)));
                         speeds.extend(
                             l.runs
                                 .iter()
@@ -389,8 +397,10 @@ impl Summary {
         }
         s.mean_search_s = mean(search);
         s.mean_fast_s = mean(fast);
-        s.over_bound =
-            (!ratios.is_empty()).then(|| [quantile(&mut ratios, 0.5), quantile(&mut ratios, 0.9)]);
+        let median_p90 =
+            |v: &mut Vec<f64>| (!v.is_empty()).then(|| [quantile(v, 0.5), quantile(v, 0.9)]);
+        s.over_bound = median_p90(&mut ratios);
+        s.over_envelope = median_p90(&mut envelope);
         s.median_search_m_s = (!speeds.is_empty()).then(|| quantile(&mut speeds, 0.5));
         s.worst_turns = WorstTurns::of(lines);
         s

@@ -13,6 +13,9 @@
 //! [`crate::physics::load`]), and its motor gives the torque for that and
 //! for the rotor's own acceleration within the pull-out torque at the
 //! wheel's step rate. The full μ counts, not the firmware's grip margin.
+//! Given a share of the grip and of the pull-out torque (the robot's
+//! `grip_margin`), the same profile is the firmware's own envelope: the
+//! least time at the limits its motion is derived from.
 //! The bound is the time from the start cell's edge to the goal cell's,
 //! as the judge times a run. `docs/physics.md` derives it and checks it on
 //! a hand-computed case.
@@ -38,6 +41,8 @@ pub struct Bound {
 /// One wheel's share of the body, and the limits it works within.
 struct Body {
     mass: f64,
+    /// The share of the pull-out torque the motors may use.
+    share: f64,
     mu: f64,
     skid_mu: f64,
     half_track: f64,
@@ -49,10 +54,13 @@ struct Body {
 }
 
 impl Body {
-    fn of(robot: &Robot) -> Body {
+    /// The body of `robot` allowed `share` of its tyres' grip and of its
+    /// motors' pull-out torque.
+    fn of(robot: &Robot, share: f64) -> Body {
         Body {
             mass: robot.mass_kg,
-            mu: robot.tyre_mu,
+            share,
+            mu: robot.tyre_mu * share,
             skid_mu: robot.skid_mu,
             half_track: robot.track_mm / 2000.0,
             wheel_r: robot.wheel_radius_mm / 1000.0,
@@ -79,7 +87,7 @@ impl Body {
                 let torque = along * self.wheel_r + self.rotor * a * k / self.wheel_r;
                 let steps_s = v * k / self.step_m;
                 along.hypot(across) <= self.mu * load
-                    && torque.abs() <= self.motor.pull_out(steps_s)
+                    && torque.abs() <= self.motor.pull_out(steps_s) * self.share
             })
     }
 
@@ -160,15 +168,18 @@ pub fn curvature(cells: &[Cell], cell_m: f64, turn_straight_m: f64) -> Option<Ve
 }
 
 /// The bound along `cells` for `robot` in a maze of `cell_m` pitch, with
-/// the turn geometry of `profile`.
+/// the turn geometry of `profile`, the tyres' grip and the motors'
+/// pull-out torque used up to `share` of them (1 for the bound physics
+/// allows, the robot's grip margin for the firmware's own envelope).
 pub fn bound(
     robot: &Robot,
     profile: &FirmwareParams,
     cells: &[Cell],
     cell_m: f64,
+    share: f64,
 ) -> Option<Bound> {
     let kappa = curvature(cells, cell_m, profile.turn_straight_mm / 1000.0)?;
-    let body = Body::of(robot);
+    let body = Body::of(robot, share);
     let n = kappa.len();
     // The speed cap of each distinct curvature (straights and arcs).
     let mut caps: Vec<(f64, f64)> = Vec::new();
@@ -237,13 +248,33 @@ mod tests {
         let r = point_mass();
         let a = r.tyre_mu * crate::robot::G;
         let want = 2.0 * ((2.0 * 0.36 / a).sqrt() - (2.0 * 0.09 / a).sqrt());
-        let b = bound(&r, &r.profiles["thesis"], &column(5), 0.18).unwrap();
+        let b = bound(&r, &r.profiles["thesis"], &column(5), 0.18, 1.0).unwrap();
         assert!(
             (b.time_s / want - 1.0).abs() < 2e-3,
             "{} s, want {want} s",
             b.time_s
         );
         assert!((b.top_m_s - (2.0 * a * 0.36).sqrt()).abs() < 0.01);
+        // At half the grip, a = μ·g/2: t ∝ 1/√a, √2 times as long.
+        let half = bound(&r, &r.profiles["thesis"], &column(5), 0.18, 0.5).unwrap();
+        let want = want * 2f64.sqrt();
+        assert!(
+            (half.time_s / want - 1.0).abs() < 2e-3,
+            "{} s, want {want} s",
+            half.time_s
+        );
+    }
+
+    #[test]
+    fn at_a_share_of_the_pull_out_torque_a_motor_bound_straight_is_slower() {
+        // The thesis robot's own motors on a long straight: above some
+        // step rate the pull-out torque, not the grip, caps the speed; a
+        // share of the torque (and of the grip) caps it lower.
+        let r = crate::scene::builtin().robot;
+        let full = bound(&r, &r.profiles["thesis"], &column(16), 0.18, 1.0).unwrap();
+        let margin = bound(&r, &r.profiles["thesis"], &column(16), 0.18, r.grip_margin).unwrap();
+        assert!(margin.top_m_s < full.top_m_s);
+        assert!(margin.time_s > full.time_s);
     }
 
     #[test]
@@ -254,7 +285,7 @@ mod tests {
         let r = point_mass();
         let mu_g = r.tyre_mu * crate::robot::G;
         let cells = [(0, 0), (0, 1), (0, 2), (1, 2), (2, 2)].map(|(x, y)| Cell::new(x, y));
-        let b = bound(&r, &r.profiles["thesis"], &cells, 0.18).unwrap();
+        let b = bound(&r, &r.profiles["thesis"], &cells, 0.18, 1.0).unwrap();
         let radius = 0.065;
         let vc = (mu_g * radius).sqrt();
         // Start centre to the arc: 90 + 180 + 25 mm; the arc; arc to the

@@ -194,6 +194,7 @@ impl Judge {
                 peak_slip_m_s: 0.0,
                 peak_lateral_mu_g: 0.0,
                 bound_s: None,
+                margin_bound_s: None,
             });
             self.lost_at_start = lost_steps;
         }

@@ -423,13 +423,13 @@ impl Twin<'_, '_> {
             .filter(|p| p.last().is_some_and(|&c| file.goals.contains(c)));
         let robot = &self.loaded.robot;
         for run in r.runs.iter_mut().filter(|run| run.kind == "fast") {
-            run.bound_s = paths
-                .next()
-                .and_then(|p| {
-                    let profile = self.loaded.firmware();
-                    crate::study::bound::bound(robot, profile, p, crate::physics::world::CELL_M)
-                })
-                .map(|b| b.time_s);
+            let Some(p) = paths.next() else { continue };
+            let bound = |share| {
+                let (profile, cell) = (self.loaded.firmware(), crate::physics::world::CELL_M);
+                crate::study::bound::bound(robot, profile, p, cell, share).map(|b| b.time_s)
+            };
+            run.bound_s = bound(1.0);
+            run.margin_bound_s = bound(robot.grip_margin);
         }
         r.turns = self.turns.take().map(|t| t.done).unwrap_or_default();
         r.best_score_s = r

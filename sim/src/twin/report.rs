@@ -40,6 +40,9 @@ pub struct RunReport {
     /// For a fast run: the least time physics allows along the path it
     /// drove (`study::bound`), s.
     pub bound_s: Option<f64>,
+    /// For a fast run: the same at the robot's grip margin (its share of
+    /// the grip and of the pull-out torque), the firmware's own envelope, s.
+    pub margin_bound_s: Option<f64>,
 }
 
 impl RunReport {
