@@ -15,7 +15,7 @@
 //! wheel's step rate. The full μ counts, not the firmware's grip margin.
 //! Given a share of the grip and of the pull-out torque (the robot's
 //! `grip_margin`), the same profile is the firmware's own envelope: the
-//! least time at the limits its motion is derived from.
+//! least time within the limits its motion is held to.
 //! The bound is the time from the start cell's edge to the goal cell's,
 //! as the judge times a run. `docs/physics.md` derives it and checks it on
 //! a hand-computed case.
@@ -275,6 +275,24 @@ mod tests {
         let margin = bound(&r, &r.profiles["thesis"], &column(16), 0.18, r.grip_margin).unwrap();
         assert!(margin.top_m_s < full.top_m_s);
         assert!(margin.time_s > full.time_s);
+        // With tyres that never slide, only the torque's share is left: a
+        // half share is the motor with half its pull-out torque.
+        let mut grippy = r.clone();
+        grippy.tyre_mu = 100.0;
+        let half_share = bound(&grippy, &r.profiles["thesis"], &column(16), 0.18, 0.5).unwrap();
+        let mut weak = grippy.clone();
+        for p in &mut weak.motor.pull_out {
+            p.1 *= 0.5;
+        }
+        let half_motor = bound(&weak, &r.profiles["thesis"], &column(16), 0.18, 1.0).unwrap();
+        let whole = bound(&grippy, &r.profiles["thesis"], &column(16), 0.18, 1.0).unwrap();
+        assert!(half_share.time_s > whole.time_s);
+        assert!(
+            (half_share.time_s / half_motor.time_s - 1.0).abs() < 1e-9,
+            "{} s against {} s",
+            half_share.time_s,
+            half_motor.time_s
+        );
     }
 
     #[test]

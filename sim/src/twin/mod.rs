@@ -421,11 +421,11 @@ impl Twin<'_, '_> {
             .driven
             .iter()
             .filter(|p| p.last().is_some_and(|&c| file.goals.contains(c)));
-        let robot = &self.loaded.robot;
+        let (robot, profile) = (&self.loaded.robot, self.loaded.firmware());
         for run in r.runs.iter_mut().filter(|run| run.kind == "fast") {
             let Some(p) = paths.next() else { continue };
             let bound = |share| {
-                let (profile, cell) = (self.loaded.firmware(), crate::physics::world::CELL_M);
+                let cell = crate::physics::world::CELL_M;
                 crate::study::bound::bound(robot, profile, p, cell, share).map(|b| b.time_s)
             };
             run.bound_s = bound(1.0);
