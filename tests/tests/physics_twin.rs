@@ -54,6 +54,21 @@ fn the_default_scene_searches_and_makes_a_clean_fast_run_on_the_plan() {
         "{} s, envelope {envelope} s, bound {bound} s",
         fast.time_s
     );
+    // Split by the kind of cell, the three times add up to the run's,
+    // the envelope's and the bound's, over the cells between the start
+    // and the goal; the default maze has straights and staircases.
+    let split = fast.split.expect("and its split");
+    let parts = split.parts().map(|(_, p)| p);
+    let total = |f: fn(&twin::CellTimes) -> f64| parts.iter().map(f).sum::<f64>();
+    assert!((total(|p| p.run_s) - fast.time_s).abs() < 1e-6);
+    assert!((total(|p| p.envelope_s) - envelope).abs() < 1e-9);
+    assert!((total(|p| p.bound_s) - bound).abs() < 1e-9);
+    let cells: u32 = parts.iter().map(|p| p.cells).sum();
+    assert_eq!(cells, fast.cells - 1);
+    assert!(split.straight.cells > 0 && split.staircase.cells > 0);
+    for p in parts.iter().filter(|p| p.cells > 0) {
+        assert!(p.run_s > p.envelope_s && p.envelope_s > p.bound_s, "{p:?}");
+    }
 }
 
 #[test]

@@ -96,6 +96,12 @@ impl Batch {
                 "clean mazes: fast run over the bound at the grip margin (the firmware's own envelope) median {median:.2}×, p90 {p90:.2}×"
             );
         }
+        if let Some(split) = &s.split {
+            eprintln!(
+                "clean mazes' last fast runs, where they are slower than their envelope: {}",
+                super::run::split_line(split)
+            );
+        }
         eprintln!(
             "main loop: the longest pass {:.2} ms, smallest deadline margin {}, stalls in {} mazes",
             s.longest_pass_ms,

@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use anyhow::{Result, bail};
 use mousetwin::log::picture;
 use mousetwin::twin::turns::TurnReport;
-use mousetwin::twin::{self, TwinReport};
+use mousetwin::twin::{self, TimeSplit, TwinReport};
 
 use super::{LogArgs, Logs, load_scene, stop_on_ctrl_c};
 
@@ -136,6 +136,12 @@ fn print_twin(r: &TwinReport, grip_margin: f64) {
                 run.time_s / envelope
             );
         }
+        if let Some(split) = &run.split {
+            println!(
+                "     where it is slower than its envelope: {}",
+                split_line(split)
+            );
+        }
     }
     println!(
         "maze time {:.2} s; search outcome: {}; best score {}",
@@ -219,4 +225,23 @@ fn print_turns(turns: &[TurnReport]) {
             t.peak_slip_m_s
         );
     }
+}
+
+/// Each kind of cell of a fast run's split: the time it lost against its
+/// envelope, the cells, and its time over the envelope's.
+pub fn split_line(split: &TimeSplit) -> String {
+    let parts: Vec<String> = split
+        .parts()
+        .iter()
+        .filter(|(_, p)| p.cells > 0)
+        .map(|(name, p)| {
+            format!(
+                "{name} {:+.2} s ({} cells, {:.2}×)",
+                p.run_s - p.envelope_s,
+                p.cells,
+                p.run_s / p.envelope_s
+            )
+        })
+        .collect();
+    parts.join(", ")
 }

@@ -15,7 +15,7 @@ use crate::mazefile;
 use crate::scene::Loaded;
 use crate::twin::mcu::McuReport;
 use crate::twin::turns::{TurnReport, TurnSummary};
-use crate::twin::{self, Options, RunReport};
+use crate::twin::{self, Options, RunReport, TimeSplit};
 
 /// One shard of a batch: the mazes whose index in the sorted list is
 /// `index` modulo `count`.
@@ -76,6 +76,9 @@ pub struct RunLine {
     /// The same at the robot's grip margin: the firmware's own envelope, s.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub margin_bound_s: Option<f64>,
+    /// A fast run's time, its envelope's and its bound's by kind of cell.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub split: Option<TimeSplit>,
 }
 
 /// One maze's result.
@@ -135,6 +138,7 @@ fn run_line(r: &RunReport) -> RunLine {
         score_s: r.score_s,
         bound_s: r.bound_s,
         margin_bound_s: r.margin_bound_s,
+        split: r.split,
     }
 }
 
@@ -295,6 +299,8 @@ pub struct Summary {
     /// The same over the bound at the robot's grip margin (the
     /// firmware's own envelope).
     pub over_envelope: Option<[f64; 2]>,
+    /// The clean mazes' last fast runs by kind of cell, added up.
+    pub split: Option<TimeSplit>,
     /// The clean mazes' median search speed (cells × pitch over the
     /// search run's time), m/s.
     pub median_search_m_s: Option<f64>,
@@ -382,6 +388,9 @@ impl Summary {
                         fast.extend(last_fast.map(|r| r.time_s));
                         ratios.extend(last_fast.and_then(|r| Some(r.time_s / r.bound_s?)));
                         envelope.extend(last_fast.and_then(|r| Some(r.time_s / r.margin_bound_s?)));
+                        if let Some(split) = last_fast.and_then(|r| r.split) {
+                            s.split = Some(s.split.unwrap_or_default().plus(&split));
+                        }
                         speeds.extend(
                             l.runs
                                 .iter()

@@ -30,12 +30,15 @@ use crate::robot::{FirmwareParams, Robot};
 const DS: f64 = 0.001;
 
 /// The least-time profile's figures.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Bound {
     /// From the start cell's edge to the goal cell's, s.
     pub time_s: f64,
     /// The highest speed on the way, m/s.
     pub top_m_s: f64,
+    /// The time in each cell between the start and the goal (the path's
+    /// second cell first), edge to edge, s: they add up to `time_s`.
+    pub cell_s: Vec<f64>,
 }
 
 /// One wheel's share of the body, and the limits it works within.
@@ -124,11 +127,48 @@ impl Body {
     }
 }
 
+/// What a cell between the start and the goal is on a path.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Piece {
+    /// Driven straight through.
+    Straight,
+    /// A 90° turn whose neighbours on the path are straight (or the start
+    /// or the goal).
+    Turn,
+    /// A 90° turn next to another: a staircase, with no cell of straight
+    /// between the two.
+    Staircase,
+}
+
+/// The piece each cell between the start and the goal of `cells` (start
+/// first, each next to the one before) is, in order.
+pub fn pieces(cells: &[Cell]) -> Vec<Piece> {
+    let inner = cells.len().saturating_sub(2);
+    // Cell k turns when the step into it and the step out of it differ.
+    let turns: Vec<bool> = (1..=inner)
+        .map(|k| {
+            let d = |a: Cell, b: Cell| (b.x as i16 - a.x as i16, b.y as i16 - a.y as i16);
+            d(cells[k - 1], cells[k]) != d(cells[k], cells[k + 1])
+        })
+        .collect();
+    (0..inner)
+        .map(|i| {
+            let next_to_turn = (i > 0 && turns[i - 1]) || turns.get(i + 1) == Some(&true);
+            match (turns[i], next_to_turn) {
+                (false, _) => Piece::Straight,
+                (true, false) => Piece::Turn,
+                (true, true) => Piece::Staircase,
+            }
+        })
+        .collect()
+}
+
 /// The curvature along the path of `cells` (start first, each next to the
 /// one before), sampled every [`DS`]: half a cell out of the start, a
-/// cell or a turn per cell, half a cell into the last. None when the cells
-/// do not make such a path (a gap, a 180° turn).
-pub fn curvature(cells: &[Cell], cell_m: f64, turn_straight_m: f64) -> Option<Vec<f64>> {
+/// cell or a turn per cell, half a cell into the last; with each sample,
+/// the index in `cells` of the cell it lies in. None when the cells do not
+/// make such a path (a gap, a 180° turn).
+fn curvature(cells: &[Cell], cell_m: f64, turn_straight_m: f64) -> Option<Vec<(f64, usize)>> {
     let heading = |a: Cell, b: Cell| match (b.x as i16 - a.x as i16, b.y as i16 - a.y as i16) {
         (0, 1) => Some(Dir::North),
         (1, 0) => Some(Dir::East),
@@ -143,26 +183,28 @@ pub fn curvature(cells: &[Cell], cell_m: f64, turn_straight_m: f64) -> Option<Ve
     if headings.is_empty() {
         return None;
     }
-    let mut pieces = vec![(cell_m / 2.0, 0.0)];
+    // (length, curvature, cell) of each piece; heading i leads into
+    // cell i + 1.
+    let mut pieces = vec![(cell_m / 2.0, 0.0, 0)];
     for (i, &h) in headings.iter().enumerate() {
         let next = headings.get(i + 1).copied();
         match next.map(|n| h.rel_to(n)) {
-            None => pieces.push((cell_m / 2.0, 0.0)),
-            Some(Rel::Front) => pieces.push((cell_m, 0.0)),
+            None => pieces.push((cell_m / 2.0, 0.0, i + 1)),
+            Some(Rel::Front) => pieces.push((cell_m, 0.0, i + 1)),
             Some(turn @ (Rel::Left | Rel::Right)) => {
                 let r = cell_m / 2.0 - turn_straight_m;
                 let k = if turn == Rel::Left { 1.0 / r } else { -1.0 / r };
-                pieces.push((turn_straight_m, 0.0));
-                pieces.push((std::f64::consts::FRAC_PI_2 * r, k));
-                pieces.push((turn_straight_m, 0.0));
+                pieces.push((turn_straight_m, 0.0, i + 1));
+                pieces.push((std::f64::consts::FRAC_PI_2 * r, k, i + 1));
+                pieces.push((turn_straight_m, 0.0, i + 1));
             }
             Some(Rel::Back) => return None,
         }
     }
     let mut out = Vec::new();
-    for (length, kappa) in pieces {
+    for (length, kappa, cell) in pieces {
         let n = (length / DS).round() as usize;
-        out.extend(std::iter::repeat_n(kappa, n));
+        out.extend(std::iter::repeat_n((kappa, cell), n));
     }
     Some(out)
 }
@@ -178,7 +220,8 @@ pub fn bound(
     cell_m: f64,
     share: f64,
 ) -> Option<Bound> {
-    let kappa = curvature(cells, cell_m, profile.turn_straight_mm / 1000.0)?;
+    let samples = curvature(cells, cell_m, profile.turn_straight_mm / 1000.0)?;
+    let kappa: Vec<f64> = samples.iter().map(|s| s.0).collect();
     let body = Body::of(robot, share);
     let n = kappa.len();
     // The speed cap of each distinct curvature (straights and arcs).
@@ -213,11 +256,22 @@ pub fn bound(
         (cell_m / 2.0 / DS).round() as usize,
         n - (cell_m / 2.0 / DS).round() as usize,
     );
-    let time_s = (from..to)
-        .map(|i| 2.0 * DS / (v[i] + v[i + 1]).max(1e-9))
-        .sum();
+    // The timed samples lie in the cells between the start and the goal.
+    let mut cell_s = vec![0.0; cells.len().saturating_sub(2)];
+    let mut time_s = 0.0;
+    for i in from..to {
+        let dt = 2.0 * DS / (v[i] + v[i + 1]).max(1e-9);
+        time_s += dt;
+        if let Some(t) = cell_s.get_mut(samples[i].1.wrapping_sub(1)) {
+            *t += dt;
+        }
+    }
     let top_m_s = v.iter().copied().fold(0.0, f64::max);
-    Some(Bound { time_s, top_m_s })
+    Some(Bound {
+        time_s,
+        top_m_s,
+        cell_s,
+    })
 }
 
 #[cfg(test)]
@@ -293,6 +347,37 @@ mod tests {
             half_share.time_s,
             half_motor.time_s
         );
+    }
+
+    #[test]
+    fn the_cells_times_add_up_to_the_bound_and_a_staircase_is_told_from_a_turn() {
+        // Up two, right (a turn), right, up (a turn), right (a turn: the
+        // two make a staircase), right into the goal.
+        let r = crate::scene::builtin().robot;
+        let cells = [
+            (0, 0),
+            (0, 1),
+            (0, 2),
+            (1, 2),
+            (2, 2),
+            (2, 3),
+            (3, 3),
+            (4, 3),
+        ]
+        .map(|(x, y)| Cell::new(x, y));
+        let b = bound(&r, &r.profiles["fast"], &cells, 0.18, 1.0).unwrap();
+        assert_eq!(b.cell_s.len(), cells.len() - 2);
+        let sum: f64 = b.cell_s.iter().sum();
+        assert!((sum - b.time_s).abs() < 1e-9, "{sum} against {}", b.time_s);
+        assert!(b.cell_s.iter().all(|&t| t > 0.0));
+        use Piece::*;
+        assert_eq!(
+            pieces(&cells),
+            [Straight, Turn, Straight, Staircase, Staircase, Straight]
+        );
+        // A turn's cell is driven slower than a straight's, though its
+        // path is shorter (152 mm against 180).
+        assert!(b.cell_s[1] > b.cell_s[0]);
     }
 
     #[test]

@@ -195,6 +195,7 @@ impl Judge {
                 peak_lateral_mu_g: 0.0,
                 bound_s: None,
                 margin_bound_s: None,
+                split: None,
             });
             self.lost_at_start = lost_steps;
         }

@@ -26,7 +26,7 @@ use firmware_core::{Dir, Firmware, Navigator, Outcome, RunState, Side, Tables};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
-pub use report::{RunReport, TwinReport};
+pub use report::{CellTimes, RunReport, TimeSplit, TwinReport};
 
 use crate::log::record::{Event, Recorder, RunInfo};
 use crate::mms::annotations::Annotations;
@@ -34,6 +34,7 @@ use crate::physics::ir::{IrSensors, Reading};
 use crate::physics::mouse::Mouse;
 use crate::physics::world::{Pose, cell_pose};
 use crate::scene::Loaded;
+use crate::study::bound;
 use board::SimBoard;
 use clock::Clock;
 use injector::Injector;
@@ -324,7 +325,7 @@ impl Twin<'_, '_> {
         self.watch.state_changes(&self.fw, &mut self.report);
         let cell = p.cell();
         if self.judge.changed_cell(cell) {
-            self.watch.cell_entered(cell, file.start);
+            self.watch.cell_entered(cell, file.start, t);
             let lost = self.board.mouse.lost_steps();
             let from = self.judge.cell();
             self.judge
@@ -420,16 +421,28 @@ impl Twin<'_, '_> {
             .watch
             .driven
             .iter()
-            .filter(|p| p.last().is_some_and(|&c| file.goals.contains(c)));
+            .filter(|p| p.cells.last().is_some_and(|&c| file.goals.contains(c)));
         let (robot, profile) = (&self.loaded.robot, self.loaded.firmware());
         for run in r.runs.iter_mut().filter(|run| run.kind == "fast") {
             let Some(p) = paths.next() else { continue };
             let bound = |share| {
                 let cell = crate::physics::world::CELL_M;
-                crate::study::bound::bound(robot, profile, p, cell, share).map(|b| b.time_s)
+                bound::bound(robot, profile, &p.cells, cell, share)
             };
-            run.bound_s = bound(1.0);
-            run.margin_bound_s = bound(robot.grip_margin);
+            let (full, margin) = (bound(1.0), bound(robot.grip_margin));
+            run.bound_s = full.as_ref().map(|b| b.time_s);
+            run.margin_bound_s = margin.as_ref().map(|b| b.time_s);
+            if let (Some(full), Some(margin)) = (full, margin) {
+                // The time in each cell between the start and the goal.
+                let run_s: Vec<f64> = p.entered_s.windows(2).map(|w| w[1] - w[0]).collect();
+                let pieces = bound::pieces(&p.cells);
+                run.split = Some(TimeSplit::new(
+                    &pieces,
+                    &run_s,
+                    &margin.cell_s,
+                    &full.cell_s,
+                ));
+            }
         }
         r.turns = self.turns.take().map(|t| t.done).unwrap_or_default();
         r.best_score_s = r

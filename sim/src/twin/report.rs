@@ -9,6 +9,7 @@ use super::injector::Injected;
 use super::mcu::McuReport;
 use super::turns::TurnReport;
 use crate::physics::world::Pose;
+use crate::study::bound::Piece;
 
 /// One timed run (start cell left to goal cell entered).
 #[derive(Clone, Debug, Serialize, PartialEq)]
@@ -43,6 +44,78 @@ pub struct RunReport {
     /// For a fast run: the same at the robot's grip margin (its share of
     /// the grip and of the pull-out torque), the firmware's own envelope, s.
     pub margin_bound_s: Option<f64>,
+    /// For a fast run: its time, its envelope's and its bound's in each
+    /// kind of cell it drove.
+    pub split: Option<TimeSplit>,
+}
+
+/// A fast run's time in the cells between the start and the goal, by the
+/// kind of cell: where it is slower than its envelope.
+#[derive(Clone, Copy, Debug, Default, Serialize, PartialEq)]
+pub struct TimeSplit {
+    /// Cells driven straight through.
+    pub straight: CellTimes,
+    /// 90° turns with straight cells (or the start or goal) either side.
+    pub turn: CellTimes,
+    /// 90° turns next to another (staircases).
+    pub staircase: CellTimes,
+}
+
+/// The time spent in some of a fast run's cells.
+#[derive(Clone, Copy, Debug, Default, Serialize, PartialEq)]
+pub struct CellTimes {
+    /// The cells.
+    pub cells: u32,
+    /// The run's time in them, s.
+    pub run_s: f64,
+    /// The envelope's (the bound at the robot's grip margin), s.
+    pub envelope_s: f64,
+    /// The bound's, s.
+    pub bound_s: f64,
+}
+
+impl TimeSplit {
+    /// The split of a run that spent `run_s` in each cell of `pieces`,
+    /// where its envelope spent `envelope_s` and its bound `bound_s`.
+    pub fn new(pieces: &[Piece], run_s: &[f64], envelope_s: &[f64], bound_s: &[f64]) -> TimeSplit {
+        let mut split = TimeSplit::default();
+        for (i, piece) in pieces.iter().enumerate() {
+            let part = match piece {
+                Piece::Straight => &mut split.straight,
+                Piece::Turn => &mut split.turn,
+                Piece::Staircase => &mut split.staircase,
+            };
+            part.cells += 1;
+            part.run_s += run_s.get(i).copied().unwrap_or(0.0);
+            part.envelope_s += envelope_s.get(i).copied().unwrap_or(0.0);
+            part.bound_s += bound_s.get(i).copied().unwrap_or(0.0);
+        }
+        split
+    }
+
+    /// This split and `other`, kind by kind.
+    pub fn plus(&self, other: &TimeSplit) -> TimeSplit {
+        let add = |a: CellTimes, b: CellTimes| CellTimes {
+            cells: a.cells + b.cells,
+            run_s: a.run_s + b.run_s,
+            envelope_s: a.envelope_s + b.envelope_s,
+            bound_s: a.bound_s + b.bound_s,
+        };
+        TimeSplit {
+            straight: add(self.straight, other.straight),
+            turn: add(self.turn, other.turn),
+            staircase: add(self.staircase, other.staircase),
+        }
+    }
+
+    /// Each kind with its name.
+    pub fn parts(&self) -> [(&'static str, CellTimes); 3] {
+        [
+            ("straights", self.straight),
+            ("turns", self.turn),
+            ("staircases", self.staircase),
+        ]
+    }
 }
 
 impl RunReport {

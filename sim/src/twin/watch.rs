@@ -27,9 +27,18 @@ pub(super) struct Watch {
     /// from a copy of it).
     before_fast: Option<Brain>,
     /// The fast run's planned cells and the cells driven so far.
-    plan: Option<(Vec<Cell>, Vec<Cell>)>,
-    /// The cells each fast run drove, the start first, in order.
-    pub driven: Vec<Vec<Cell>>,
+    plan: Option<(Vec<Cell>, Driven)>,
+    /// The cells each fast run drove, in order.
+    pub driven: Vec<Driven>,
+}
+
+/// The cells a fast run drove, the start first, and when it entered them.
+#[derive(Clone, Debug, Default)]
+pub struct Driven {
+    /// The cells, the start first.
+    pub cells: Vec<Cell>,
+    /// When the axle entered each cell after the start, s.
+    pub entered_s: Vec<f64>,
 }
 
 /// The cells a fast run's plan drives, the start first, planned on a copy
@@ -139,28 +148,30 @@ impl Watch {
         if fw.state() == RunState::FastRun
             && let Some(before) = &self.before_fast
         {
-            self.plan = Some((planned_cells(before, fw.limits()), Vec::new()));
+            self.plan = Some((planned_cells(before, fw.limits()), Driven::default()));
         }
         if self.last_state == RunState::FastRun
             && let Some((want, got)) = self.plan.take()
         {
-            if self.trace && want != got {
-                eprintln!("planned {want:?}\ndriven  {got:?}");
+            if self.trace && want != got.cells {
+                eprintln!("planned {want:?}\ndriven  {:?}", got.cells);
             }
-            let followed = report.fast_path_followed.unwrap_or(true) && want == got;
+            let followed = report.fast_path_followed.unwrap_or(true) && want == got.cells;
             report.fast_path_followed = Some(followed);
             self.driven.push(got);
         }
         self.last_state = fw.state();
     }
 
-    /// The axle has entered `cell`: a fast run under way drove it.
-    pub fn cell_entered(&mut self, cell: Option<Cell>, start: Cell) {
+    /// The axle has entered `cell` at `t` (s): a fast run under way drove
+    /// it.
+    pub fn cell_entered(&mut self, cell: Option<Cell>, start: Cell, t: f64) {
         if let (Some((_, got)), Some(c)) = (&mut self.plan, cell) {
-            if got.is_empty() {
-                got.push(start);
+            if got.cells.is_empty() {
+                got.cells.push(start);
             }
-            got.push(c);
+            got.cells.push(c);
+            got.entered_s.push(t);
         }
     }
 
