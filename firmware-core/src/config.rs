@@ -68,6 +68,12 @@ pub struct Config {
     pub search_continuous_turns: bool,
     /// Continuous 90° turns in fast runs.
     pub fast_continuous_turns: bool,
+    /// Fast runs correct their posture while a straight accelerates as
+    /// well as while it cruises, and a straight faster than
+    /// `fast_top_speed` sprints as far as it can ramp up and down again
+    /// (else only as far as a cell of cruise is left at the speed it
+    /// reaches, the posture correcting only while cruising).
+    pub fast_ramp_corrections: bool,
     /// Peak wheel speed of a pivot, steps/s (search table).
     pub pivot_speed: u32,
     /// Travel left to the stop point when the front sensor first reports
@@ -86,6 +92,11 @@ pub struct Config {
     pub edge_at_wall_start_um: u32,
     /// Fewest left-motor steps between two posture corrections.
     pub posture_gap: u16,
+    /// Shortest time between two posture corrections, µs (0: the steps
+    /// alone): at speed `posture_gap`'s steps come close together, and two
+    /// corrections turned the body hard enough to reach the grip margin
+    /// across.
+    pub posture_gap_us: u32,
     /// Half the period at which the body rings in yaw on its tyres and
     /// motors, µs: faster than the search speed a posture correction is
     /// made in two halves this far apart, so that the ringing the first

@@ -72,6 +72,35 @@ fn the_default_scene_searches_and_makes_a_clean_fast_run_on_the_plan() {
 }
 
 #[test]
+fn the_sprint_profile_sprints_its_straights_cleanly_inside_the_grip_margin() {
+    // The default scene with the `sprint` profile (corrections on the
+    // ramp, sprints to 1950 steps/s): the same search, a fast run on the
+    // same plan, clean and faster, its straights nearer their envelope,
+    // its accelerations inside the margin.
+    let fast = scene::builtin();
+    let mut sprint = fast.clone();
+    sprint.scene.profile = "sprint".into();
+    let (a, b) = (twin::run(&fast).unwrap(), twin::run(&sprint).unwrap());
+    assert!(b.clean(), "{:?}", b.failure);
+    assert_eq!(b.fast_path_followed, Some(true));
+    let (fa, fb) = (a.runs.last().unwrap(), b.runs.last().unwrap());
+    assert_eq!(fa.kind, "fast");
+    assert_eq!((fb.kind, fb.cells), ("fast", fa.cells));
+    assert!(
+        fb.time_s < fa.time_s,
+        "{} s against {} s",
+        fb.time_s,
+        fa.time_s
+    );
+    let straights = |r: &twin::RunReport| {
+        let s = r.split.expect("a split").straight;
+        s.run_s / s.envelope_s
+    };
+    assert!(straights(fb) < straights(fa));
+    assert!(b.peak_lateral_mu_g < sprint.robot.grip_margin);
+}
+
+#[test]
 fn the_same_scene_and_seed_give_the_same_run() {
     let mut loaded = scene::builtin();
     loaded.scene.time_limit_s = 8.0;

@@ -215,6 +215,29 @@ impl Drive {
         }
     }
 
+    /// Whether a lag may begin: cruising with more than `margin` steps
+    /// before it must slow down, or with `ramps` also still accelerating
+    /// toward its top with that margin before it must brake.
+    pub fn may_lag(&self, margin: u32, ramps: bool) -> bool {
+        match self.leg.map(|l| l.profile) {
+            Some(Profile::Ramp { top, end }) if ramps => {
+                // Done before the brake begins (at the leg's peak).
+                let peak = self.peak(top, end);
+                self.remaining > margin + peak.saturating_sub(end as u32)
+            }
+            _ => self.cruising(margin),
+        }
+    }
+
+    /// The index a ramp leg toward `top`, ending at `end`, reaches from
+    /// here: up one index a step, then down to `end` over what is left
+    /// (`(i + k) + (i + k − end) ≤ remaining + i`, the same at every step
+    /// of the climb).
+    fn peak(&self, top: u16, end: u16) -> u32 {
+        let i = self.index as u32;
+        ((self.remaining + i + end as u32) / 2).clamp(i, top.max(self.index) as u32)
+    }
+
     /// Drops a pending lag.
     pub fn cancel_correction(&mut self) {
         self.stretch = 0;
@@ -334,9 +357,21 @@ impl Drive {
         }
         if self.stretch > 0 {
             self.stretch -= 1;
-            c += c / 8;
+            c += self.lagged_step(table).unwrap_or(c) / 8;
         }
         c.min(u32::MAX as u64) as u32
+    }
+
+    /// On a ramp leg, the count of the step a lag takes out of it: the
+    /// leg's fastest from here (its peak while it accelerates, where the
+    /// leg one step shorter differs; its current step while it cruises or
+    /// brakes). Eight intervals each an eighth of it longer keep the leg
+    /// ending when its twin does.
+    fn lagged_step(&self, table: &AccelTable) -> Option<u64> {
+        let Some(Profile::Ramp { top, end }) = self.leg.map(|l| l.profile) else {
+            return None;
+        };
+        Some(table.count(self.peak(top, end) as u16) as u64)
     }
 }
 
@@ -531,6 +566,44 @@ mod tests {
             profile: Profile::Ramp { top: 40, end: 40 },
         };
         assert_eq!(d.begin(lead_out, &table, 50), table.count(40));
+    }
+
+    #[test]
+    fn a_lag_on_the_way_up_ends_its_leg_when_the_unlagged_twin_does() {
+        // Two wheels on the same straight from rest, up toward index 200
+        // and down to 0 over 300 steps: a triangle peaking near index 150.
+        // One lags a step 20 steps in, while it accelerates (the posture's
+        // step, taken off its leg): it must end with the other, or the
+        // wheels start their next legs apart.
+        let table = AccelTable::new(50_000_000, 4370);
+        let leg = Leg {
+            steps: 300,
+            forward: true,
+            profile: Profile::Ramp { top: 200, end: 0 },
+        };
+        let total = |lag_at: Option<u32>| {
+            let mut d = Drive::default();
+            let mut t = d.begin(leg, &table, 0) as u64;
+            let mut step = 0;
+            while let (_, Some(c)) = d.tick(&table) {
+                step += 1;
+                if Some(step) == lag_at {
+                    assert!(d.may_lag(8, true) && !d.may_lag(8, false));
+                    assert!(d.lag());
+                    d.set_remaining(d.remaining() - 1);
+                }
+                t += c as u64;
+            }
+            t
+        };
+        let (twin, lagged) = (total(None), total(Some(20)));
+        // The interval at the peak, which the shorter leg leaves out.
+        let peak = table.count(150) as u64;
+        let off = lagged.abs_diff(twin);
+        assert!(off < peak / 20, "{off} counts apart, a peak step is {peak}");
+        // Stretched by 1/8 of its own (longer) intervals, as a cruise's
+        // lag is, it would end a step at index 20 less one at the peak late.
+        assert!(table.count(20) as u64 - peak > 20 * off);
     }
 
     /// The counts of the next `N` steps of a drive cruising at `count`,

@@ -108,6 +108,12 @@ impl MotionQueue {
         self.taken[m] >= self.released
     }
 
+    /// Whether both motors are on the same segment (neither has taken
+    /// the next one yet).
+    pub fn paired(&self) -> bool {
+        self.taken[0] == self.taken[1]
+    }
+
     /// The next released segment for motor `m` (0 left, 1 right).
     pub fn take(&mut self, m: usize) -> Option<Segment> {
         if self.dry(m) {

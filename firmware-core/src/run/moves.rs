@@ -57,14 +57,20 @@ impl Firmware<'_> {
     /// from `entry` and down to `end`). The posture corrects only while
     /// cruising: a straight that ramped up to 1400 steps/s and straight
     /// down again carried its heading error uncorrected into the turn
-    /// after it (docs/physics.md, "Sprints").
+    /// after it (docs/physics.md, "Sprints"). With corrections on the
+    /// ramp (`fast_ramp_corrections`) no cruise is kept: the straight
+    /// sprints as far as it can ramp up and down again.
     fn straight_top(&self, um: u64, entry: u16, end: u16) -> u16 {
         let (top, _) = self.cruise();
         if !self.fast_table {
             return top;
         }
         let steps = self.steps(um) as i64;
-        let cruise = self.steps(self.cfg.cell_mm as u64 * 1000) as i64;
+        let cruise = if self.cfg.fast_ramp_corrections {
+            0
+        } else {
+            self.steps(self.cfg.cell_mm as u64 * 1000) as i64
+        };
         let fits = (steps - cruise + entry as i64 + end as i64) / 2;
         top.max(fits.clamp(0, self.idx.fast_sprint as i64) as u16)
     }

@@ -328,7 +328,15 @@ impl Firmware<'_> {
         }
         let in_band = !steer_left && !steer_right && (l != SIDE_NONE || r != SIDE_NONE);
         self.follow_episode(in_band);
-        if self.since_correction < self.cfg.posture_gap {
+        // The gap in steps, and at speed in time.
+        let counts = self.drives[0].counts_now(self.table_of(0)).max(1);
+        let timed = self
+            .cfg
+            .posture_gap_us
+            .saturating_mul(self.cfg.timer_hz / 1_000_000)
+            / counts;
+        let gap = self.cfg.posture_gap.max(timed.min(u16::MAX as u32) as u16);
+        if self.since_correction < gap {
             return;
         }
         // A measured heading first: it is what carries the mouse off centre.
@@ -434,11 +442,20 @@ impl Firmware<'_> {
         } else {
             0
         };
+        // With `fast_ramp_corrections` also while a fast run's straight
+        // accelerates, so that it may sprint without a cruise
+        // (docs/physics.md, "Corrections on the ramp").
+        let ramps = self.fast_table && self.cfg.fast_ramp_corrections;
+        // Not while one motor has begun the next segment: the correction
+        // would be counted against the one being left.
+        if ramps && !self.queue.paired() {
+            return false;
+        }
         let d = &mut self.drives[m];
-        let done = if apart > 0 && d.cruising(apart as u32 + 8) {
+        let done = if apart > 0 && d.may_lag(apart as u32 + 8, ramps) {
             d.lag_shaped(apart)
         } else {
-            d.cruising(8) && d.lag()
+            d.may_lag(8, ramps) && d.lag()
         };
         if done {
             d.set_remaining(d.remaining() - 1);

@@ -685,10 +685,60 @@ fn in_a_fast_run_the_receivers_turn_the_mouse_by_at_most_five_degrees_on_a_strai
     };
     assert_eq!(steered_by(true, 330), 2 * STEER_MOST as i64);
     assert_eq!(steered_by(true, 340), 2 * STEER_MOST as i64);
+    // So with corrections on the ramp, which may come while one motor has
+    // begun the next straight and the other not: they wait until both
+    // have (counted against the straight being left, and its count then
+    // cleared, a ninth made it 17).
+    let ramps = Config {
+        fast_ramp_corrections: true,
+        ..cfg
+    };
+    let ramp_tables = Tables::new(&ramps);
+    let fw = corridor_firmware_of(ramps, &ramp_tables);
+    let set_off = |fw: &mut Firmware| fw.fast_table = true;
+    let (_, hw) = drive(fw, set_off, seen, |_, hw| {
+        between_steps(hw) && hw.steps[0] >= 330
+    });
+    assert_eq!(hw.steps[1] - hw.steps[0], 2 * STEER_MOST as i64);
     // A lag shows in the steps 8 intervals after it is asked for: the
     // first straight's last shows by step 125.
     let second = steered_by(false, 330) - steered_by(false, 125);
     assert!(second > 2 * STEER_MOST as i64, "{second}");
+}
+
+#[test]
+fn corrections_come_no_closer_than_the_posture_gaps_time() {
+    // The straight above, far from the left wall, the fast run at
+    // 200 steps/s: 12 steps (the step gap) are 60 ms there. A time gap of
+    // 120 ms (24 steps at that speed) halves the corrections made by
+    // step 200.
+    let steered_by = |cfg: Config, step: i64| {
+        let tables = Tables::new(&cfg);
+        let seen = |s: i64| {
+            let right = if s < 10 { SIDE_NEAR } else { SIDE_NONE };
+            [SIDE_FAR, 0, 0, 0, right]
+        };
+        let fw = corridor_firmware_of(cfg, &tables);
+        let set_off = |fw: &mut Firmware| fw.fast_table = true;
+        let (_, hw) = drive(fw, set_off, seen, |_, hw| {
+            between_steps(hw) && hw.steps[0] >= step
+        });
+        hw.steps[1] - hw.steps[0]
+    };
+    let timed = Config {
+        posture_gap_us: 120_000,
+        ..FAST_AT_SEARCH_SPEEDS
+    };
+    let (steps, fewer) = (
+        steered_by(FAST_AT_SEARCH_SPEEDS, 200),
+        steered_by(timed, 200),
+    );
+    // 14 against 8: the first comes at the same step, and every next one
+    // 24 steps after the one before, not 12.
+    assert!(
+        steps >= 12 && 2 * fewer <= steps + 2,
+        "{steps} against {fewer}"
+    );
 }
 
 /// The receivers of a mouse far from the left wall (the right side open
@@ -895,6 +945,35 @@ fn a_fast_runs_staircase_turns_at_its_staircase_speed_and_its_other_turns_at_its
     assert_eq!(speeds(last, None), [Some(stair), Some(0)]);
 }
 
+/// The top index and the steps of the straight `fw` queues after a right
+/// turn with `cells` cells after it (the arc takes most of the first),
+/// ending at the next turn's index `turn`.
+fn straight_after_a_turn(fw: &mut Firmware, cells: u8, turn: u16) -> (u16, u32) {
+    let next = Some(Move {
+        turn: Rel::Left,
+        cells: 3,
+    });
+    fw.next_move = next;
+    fw.queue_move(
+        Move {
+            turn: Rel::Right,
+            cells,
+        },
+        fw.end_after(next),
+    );
+    fw.queue.release();
+    let mut out = None;
+    while let Some(seg) = fw.queue.take(0) {
+        fw.queue.take(1);
+        if let (true, Profile::Ramp { top, end }) = (seg.is(Straight::ToEdge), seg.legs[0].profile)
+        {
+            assert_eq!(end, turn);
+            out = Some((top, seg.legs[0].steps));
+        }
+    }
+    out.expect("a straight to the next turn")
+}
+
 #[test]
 fn a_fast_straight_goes_past_the_top_speed_only_as_far_as_a_cell_of_cruise_is_left() {
     // Straights top out at 1000 steps/s and sprint to 1400; each is
@@ -909,34 +988,7 @@ fn a_fast_straight_goes_past_the_top_speed_only_as_far_as_a_cell_of_cruise_is_le
     let index = |speed| tables.fast.index_for(cfg.timer_hz, speed);
     let (top, sprint, turn) = (index(1000), index(1400), index(500));
     let cell = fw.steps(cfg.cell_mm as u64 * 1000);
-    // The top index and the steps of the straight after a right turn with
-    // `cells` cells after it (the arc takes most of the first).
-    let mut straight = |cells| {
-        let next = Some(Move {
-            turn: Rel::Left,
-            cells: 3,
-        });
-        fw.next_move = next;
-        fw.queue_move(
-            Move {
-                turn: Rel::Right,
-                cells,
-            },
-            fw.end_after(next),
-        );
-        fw.queue.release();
-        let mut out = None;
-        while let Some(seg) = fw.queue.take(0) {
-            fw.queue.take(1);
-            if let (true, Profile::Ramp { top, end }) =
-                (seg.is(Straight::ToEdge), seg.legs[0].profile)
-            {
-                assert_eq!(end, turn);
-                out = Some((top, seg.legs[0].steps));
-            }
-        }
-        out.expect("a straight to the next turn")
-    };
+    let mut straight = |cells| straight_after_a_turn(&mut fw, cells, turn);
     // A cell of straight: no room for more than the top speed.
     assert_eq!(straight(2).0, top);
     // Eight: the sprint speed.
@@ -947,6 +999,34 @@ fn a_fast_straight_goes_past_the_top_speed_only_as_far_as_a_cell_of_cruise_is_le
     assert!(top < two && two < sprint, "{two}");
     let cruise = steps - 2 * (two - turn) as u32;
     assert!(cruise >= cell && cruise < cell + 3, "{cruise} of {cell}");
+}
+
+#[test]
+fn with_corrections_on_the_ramp_a_fast_straight_sprints_as_far_as_it_can_ramp_up_and_down() {
+    // As above, the posture correcting on the ramps too: no cruise is kept.
+    let cfg = Config {
+        fast_sprint_speed: 1400,
+        fast_stair_turn_speed: 500,
+        fast_ramp_corrections: true,
+        ..CLOTHOID_RUNS
+    };
+    let tables = Tables::new(&cfg);
+    let mut fw = in_a_fast_run(cfg, &tables);
+    let index = |speed| tables.fast.index_for(cfg.timer_hz, speed);
+    let (top, sprint, turn) = (index(1000), index(1400), index(500));
+    let mut straight = |cells| straight_after_a_turn(&mut fw, cells, turn);
+    // Two cells: already the sprint speed (with a cell of cruise, between
+    // the top speed and it).
+    assert_eq!(straight(3).0, sprint);
+    // One: as fast as it can go up from the turn's index and down to it
+    // again, one index a step (with a cell of cruise: the top speed).
+    let (peak, steps) = straight(2);
+    assert!(top < peak && peak < sprint, "{peak}");
+    let ramps = 2 * (peak - turn) as u32;
+    assert!(
+        ramps <= steps && steps < ramps + 3,
+        "{steps} steps, {ramps} on the ramps"
+    );
 }
 
 #[test]

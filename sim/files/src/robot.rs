@@ -202,8 +202,15 @@ pub struct FirmwareParams {
     pub search_continuous_turns: bool,
     /// Continuous 90° turns in fast runs.
     pub fast_continuous_turns: bool,
+    /// Fast runs correct their posture on a straight's way up as well as
+    /// at its top, and sprint without a cell of cruise (docs/physics.md,
+    /// "Corrections on the ramp").
+    pub fast_ramp_corrections: bool,
     /// Fewest steps between two posture corrections.
     pub posture_gap: u16,
+    /// Shortest time between two posture corrections, ms (0: the steps
+    /// alone; at speed it is longer than `posture_gap`'s steps).
+    pub posture_gap_ms: f64,
     /// Half the period of the body's yaw ringing on its tyres and motors,
     /// ms (`mousetwin validate` measures it): posture corrections at speed
     /// come in two halves this far apart; 0 makes them whole.
@@ -281,12 +288,14 @@ impl Robot {
             fast_clothoid_turns: f.fast_clothoid_turns,
             search_continuous_turns: f.search_continuous_turns,
             fast_continuous_turns: f.fast_continuous_turns,
+            fast_ramp_corrections: f.fast_ramp_corrections,
             align_um: (align_mm * 1000.0).round() as u32,
             edge_at_front_um: edge(front[1]),
             fast_edge_at_front_um: edge(front[2]),
             edge_at_wall_end_um: ((side_ahead - wall_mm / 2.0) * 1000.0).round().max(0.0) as u32,
             edge_at_wall_start_um: ((side_ahead + wall_mm / 2.0) * 1000.0).round().max(0.0) as u32,
             posture_gap: f.posture_gap,
+            posture_gap_us: (f.posture_gap_ms * 1000.0).round() as u32,
             yaw_half_period_us: (f.yaw_half_period_ms * 1000.0).round() as u32,
             reserve_ms: (f.reserve_s * 1000.0).round() as u32,
             fast_runs,
@@ -519,6 +528,12 @@ impl Robot {
             if !(0.0..=20.0).contains(&v) {
                 return Err((name, format!("a calibration of 0 to 20 mm, got {v}")));
             }
+        }
+        if !(0.0..=1000.0).contains(&f.posture_gap_ms) {
+            return Err((
+                "posture_gap_ms",
+                format!("0 to 1000 ms, got {}", f.posture_gap_ms),
+            ));
         }
         if !(0.0..=1000.0).contains(&f.yaw_half_period_ms) {
             return Err((

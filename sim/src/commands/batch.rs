@@ -88,12 +88,12 @@ impl Batch {
         }
         if let (Some([median, p90]), Some(v)) = (s.over_bound, s.median_search_m_s) {
             eprintln!(
-                "clean mazes: fast run over its bound median {median:.2}×, p90 {p90:.2}×; median search speed {v:.3} m/s"
+                "clean mazes: fast run over its bound median {median:.3}×, p90 {p90:.3}×; median search speed {v:.3} m/s"
             );
         }
         if let Some([median, p90]) = s.over_envelope {
             eprintln!(
-                "clean mazes: fast run over the bound at the grip margin (the firmware's own envelope) median {median:.2}×, p90 {p90:.2}×"
+                "clean mazes: fast run over the bound at the grip margin (the firmware's own envelope) median {median:.3}×, p90 {p90:.3}×"
             );
         }
         if let Some(split) = &s.split {
