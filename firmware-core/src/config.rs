@@ -93,9 +93,8 @@ pub struct Config {
     /// Fewest left-motor steps between two posture corrections.
     pub posture_gap: u16,
     /// Shortest time between two posture corrections, µs (0: the steps
-    /// alone): at speed `posture_gap`'s steps come close together, and two
-    /// corrections turned the body hard enough to reach the grip margin
-    /// across.
+    /// alone): at speed `posture_gap`'s steps come close together (6 ms
+    /// at 1950 steps/s).
     pub posture_gap_us: u32,
     /// Half the period at which the body rings in yaw on its tyres and
     /// motors, µs: faster than the search speed a posture correction is

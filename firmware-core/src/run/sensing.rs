@@ -328,15 +328,8 @@ impl Firmware<'_> {
         }
         let in_band = !steer_left && !steer_right && (l != SIDE_NONE || r != SIDE_NONE);
         self.follow_episode(in_band);
-        // The gap in steps, and at speed in time.
-        let counts = self.drives[0].counts_now(self.table_of(0)).max(1);
-        let timed = self
-            .cfg
-            .posture_gap_us
-            .saturating_mul(self.cfg.timer_hz / 1_000_000)
-            / counts;
-        let gap = self.cfg.posture_gap.max(timed.min(u16::MAX as u32) as u16);
-        if self.since_correction < gap {
+        if self.since_correction < self.cfg.posture_gap || self.since_correction < self.timed_gap()
+        {
             return;
         }
         // A measured heading first: it is what carries the mouse off centre.
@@ -361,6 +354,21 @@ impl Firmware<'_> {
                 self.episode.steered = self.episode.steered.saturating_add(want);
             }
         }
+    }
+
+    /// [`crate::Config::posture_gap_us`] in left-motor steps at the speed it
+    /// steps at now (0 without one; worked out only once the step gap has
+    /// passed).
+    fn timed_gap(&self) -> u16 {
+        if self.cfg.posture_gap_us == 0 {
+            return 0;
+        }
+        let counts = self.drives[0].counts_now(self.table_of(0)).max(1);
+        let ticks = self
+            .cfg
+            .posture_gap_us
+            .saturating_mul(self.cfg.timer_hz / 1_000_000);
+        (ticks / counts).min(u16::MAX as u32) as u16
     }
 
     /// `steady` with a diagonal found stuck read as never close. A

@@ -141,26 +141,34 @@ pub enum Piece {
 }
 
 /// The piece each cell between the start and the goal of `cells` (start
-/// first, each next to the one before) is, in order.
-pub fn pieces(cells: &[Cell]) -> Vec<Piece> {
-    let inner = cells.len().saturating_sub(2);
-    // Cell k turns when the step into it and the step out of it differ.
-    let turns: Vec<bool> = (1..=inner)
-        .map(|k| {
-            let d = |a: Cell, b: Cell| (b.x as i16 - a.x as i16, b.y as i16 - a.y as i16);
-            d(cells[k - 1], cells[k]) != d(cells[k], cells[k + 1])
-        })
-        .collect();
-    (0..inner)
-        .map(|i| {
-            let next_to_turn = (i > 0 && turns[i - 1]) || turns.get(i + 1) == Some(&true);
-            match (turns[i], next_to_turn) {
-                (false, _) => Piece::Straight,
-                (true, false) => Piece::Turn,
-                (true, true) => Piece::Staircase,
-            }
-        })
-        .collect()
+/// first, each next to the one before) is, in order; None when the cells
+/// do not make a path.
+pub fn pieces(cells: &[Cell]) -> Option<Vec<Piece>> {
+    let headings = headings(cells)?;
+    // Cell k + 1 turns when the steps into it and out of it differ.
+    let turns: Vec<bool> = headings.windows(2).map(|w| w[0] != w[1]).collect();
+    let piece = |i: usize| {
+        let next_to_turn = (i > 0 && turns[i - 1]) || turns.get(i + 1) == Some(&true);
+        match (turns[i], next_to_turn) {
+            (false, _) => Piece::Straight,
+            (true, false) => Piece::Turn,
+            (true, true) => Piece::Staircase,
+        }
+    };
+    Some((0..turns.len()).map(piece).collect())
+}
+
+/// The direction of each step of the path of `cells`, None where two
+/// cells in a row are not neighbours.
+fn headings(cells: &[Cell]) -> Option<Vec<Dir>> {
+    let heading = |a: Cell, b: Cell| match (b.x as i16 - a.x as i16, b.y as i16 - a.y as i16) {
+        (0, 1) => Some(Dir::North),
+        (1, 0) => Some(Dir::East),
+        (0, -1) => Some(Dir::South),
+        (-1, 0) => Some(Dir::West),
+        _ => None,
+    };
+    cells.windows(2).map(|w| heading(w[0], w[1])).collect()
 }
 
 /// The curvature along the path of `cells` (start first, each next to the
@@ -169,17 +177,7 @@ pub fn pieces(cells: &[Cell]) -> Vec<Piece> {
 /// the index in `cells` of the cell it lies in. None when the cells do not
 /// make such a path (a gap, a 180° turn).
 fn curvature(cells: &[Cell], cell_m: f64, turn_straight_m: f64) -> Option<Vec<(f64, usize)>> {
-    let heading = |a: Cell, b: Cell| match (b.x as i16 - a.x as i16, b.y as i16 - a.y as i16) {
-        (0, 1) => Some(Dir::North),
-        (1, 0) => Some(Dir::East),
-        (0, -1) => Some(Dir::South),
-        (-1, 0) => Some(Dir::West),
-        _ => None,
-    };
-    let headings: Vec<Dir> = cells
-        .windows(2)
-        .map(|w| heading(w[0], w[1]))
-        .collect::<Option<_>>()?;
+    let headings = headings(cells)?;
     if headings.is_empty() {
         return None;
     }
@@ -372,7 +370,7 @@ mod tests {
         assert!(b.cell_s.iter().all(|&t| t > 0.0));
         use Piece::*;
         assert_eq!(
-            pieces(&cells),
+            pieces(&cells).unwrap(),
             [Straight, Turn, Straight, Staircase, Staircase, Straight]
         );
         // A turn's cell is driven slower than a straight's, though its

@@ -432,10 +432,11 @@ impl Twin<'_, '_> {
             let (full, margin) = (bound(1.0), bound(robot.grip_margin));
             run.bound_s = full.as_ref().map(|b| b.time_s);
             run.margin_bound_s = margin.as_ref().map(|b| b.time_s);
-            if let (Some(full), Some(margin)) = (full, margin) {
+            if let (Some(full), Some(margin), Some(pieces)) =
+                (full, margin, bound::pieces(&p.cells))
+            {
                 // The time in each cell between the start and the goal.
                 let run_s: Vec<f64> = p.entered_s.windows(2).map(|w| w[1] - w[0]).collect();
-                let pieces = bound::pieces(&p.cells);
                 run.split = Some(TimeSplit::new(
                     &pieces,
                     &run_s,
