@@ -29,6 +29,16 @@ use crate::robot::{FirmwareParams, Robot};
 /// Path resolution, m.
 const DS: f64 = 0.001;
 
+/// The accelerations searched lie below this, m/s².
+const A_MAX: f64 = 60.0;
+
+/// The acceleration limit's resolution, m/s²: 60 m/s² / 2²⁴, far finer
+/// than any figure printed.
+const A_TOL: f64 = A_MAX / 16_777_216.0;
+
+/// The first step of the search from the last sample's limit, m/s².
+const A_NEAR: f64 = 1e-3;
+
 /// The least-time profile's figures.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Bound {
@@ -94,16 +104,44 @@ impl Body {
             })
     }
 
-    /// The largest `a` in `[0, hi]` (signed by `sign`) the body holds.
-    fn most(&self, v: f64, kappa: f64, sign: f64) -> f64 {
-        if !self.holds(v, kappa, 0.0) {
+    /// The largest `a` in `[0, A_MAX)` (signed by `sign`) the body holds,
+    /// to [`A_TOL`], searched from `near` (the last sample's: the limit
+    /// moves little from one millimetre to the next, so a bracket found by
+    /// steps from it is narrower than `[0, A_MAX)`).
+    fn most(&self, v: f64, kappa: f64, sign: f64, near: f64) -> f64 {
+        let holds = |a: f64| self.holds(v, kappa, sign * a);
+        if !holds(0.0) {
             return 0.0;
         }
-        let (mut lo, mut hi) = (0.0, 60.0);
-        // 60 m/s² / 2²⁴: 4 µm/s² is far finer than any figure printed.
-        for _ in 0..24 {
+        // lo is held, hi is not (A_MAX taken as not held).
+        let (mut lo, mut hi) = (0.0, A_MAX);
+        if near > 0.0 && near < A_MAX {
+            let mut step = A_NEAR;
+            if holds(near) {
+                lo = near;
+                while lo + step < hi {
+                    if holds(lo + step) {
+                        lo += step;
+                        step *= 2.0;
+                    } else {
+                        hi = lo + step;
+                    }
+                }
+            } else {
+                hi = near;
+                while hi - step > lo {
+                    if holds(hi - step) {
+                        lo = hi - step;
+                    } else {
+                        hi -= step;
+                        step *= 2.0;
+                    }
+                }
+            }
+        }
+        while hi - lo > A_TOL {
             let mid = (lo + hi) / 2.0;
-            if self.holds(v, kappa, sign * mid) {
+            if holds(mid) {
                 lo = mid;
             } else {
                 hi = mid;
@@ -238,15 +276,17 @@ pub fn bound(
     v[n] = 0.0;
     // (Where the cap already holds the speed down, the limit need not be
     // searched: v_next ≤ v ≤ √(v² + 2a·ds) for any a ≥ 0.)
+    let mut a = 0.0;
     for i in 0..n {
         if v[i + 1] > v[i] {
-            let a = body.most(v[i], kappa[i], 1.0);
+            a = body.most(v[i], kappa[i], 1.0, a);
             v[i + 1] = v[i + 1].min((v[i] * v[i] + 2.0 * a * DS).sqrt());
         }
     }
+    let mut b = 0.0;
     for i in (0..n).rev() {
         if v[i] > v[i + 1] {
-            let b = body.most(v[i + 1], kappa[i], -1.0);
+            b = body.most(v[i + 1], kappa[i], -1.0, b);
             v[i] = v[i].min((v[i + 1] * v[i + 1] + 2.0 * b * DS).sqrt());
         }
     }
