@@ -74,6 +74,16 @@ pub struct Config {
     /// (else only as far as a cell of cruise is left at the speed it
     /// reaches, the posture correcting only while cruising).
     pub fast_ramp_corrections: bool,
+    /// The share of the side receivers' readings of the walls the search
+    /// found, ‰, that may miss them before the fast runs are guarded (0:
+    /// never): they then correct only while cruising, with the step gap
+    /// alone, and sprint to [`Config::guarded_sprint_speed`] only as far
+    /// as a cell of cruise is left. Judged once [`Config::GUARD_READS`]
+    /// readings are in.
+    pub dropout_guard_permille: u16,
+    /// A guarded fast run's sprint speed, steps/s (at least
+    /// [`Config::fast_top_speed`] when the guard is on).
+    pub guarded_sprint_speed: u16,
     /// Peak wheel speed of a pivot, steps/s (search table).
     pub pivot_speed: u32,
     /// Travel left to the stop point when the front sensor first reports
@@ -111,6 +121,10 @@ pub struct Config {
 }
 
 impl Config {
+    /// Side-wall readings the search must have made before the dropout
+    /// guard judges them (a search of a few cells reads a few hundred).
+    pub const GUARD_READS: u16 = 1000;
+
     /// Steps in half the body's yaw period ([`Config::yaw_half_period_us`])
     /// at `counts` timer counts a step; 0 if that is 0.
     pub fn yaw_half_period_steps(&self, counts: u32) -> u16 {

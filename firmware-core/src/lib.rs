@@ -47,7 +47,7 @@ pub use maze::{Cell, CellSet, Dir, MAX_SIDE, Maze, Rel, Side};
 pub use motion::accel::AccelTable;
 pub use motion::motor::Motor;
 pub use navigator::Navigator;
-pub use run::{Firmware, RunState, Timing};
+pub use run::{Firmware, Receivers, RunState, Timing};
 pub use work::Work;
 
 #[cfg(test)]

@@ -40,6 +40,8 @@ pub const THESIS: Config = Config {
     search_continuous_turns: true,
     fast_continuous_turns: true,
     fast_ramp_corrections: false,
+    dropout_guard_permille: 0,
+    guarded_sprint_speed: 0,
     align_um: 31_000,
     edge_at_front_um: 16_000,
     fast_edge_at_front_um: 8_000,

@@ -46,6 +46,7 @@ impl Firmware<'_> {
         }
         self.state = RunState::FastRun;
         self.fast_table = true;
+        self.guard_against_dropouts();
         let limits = self.limits;
         if self
             .brain
@@ -56,6 +57,27 @@ impl Firmware<'_> {
             return;
         }
         self.start_plan(hw);
+    }
+
+    /// Guards the fast runs when the side receivers missed more of the
+    /// walls the search found than the profile allows
+    /// ([`crate::Config::dropout_guard_permille`]).
+    pub(super) fn guard_against_dropouts(&mut self) {
+        let (reads, missed) = self.wall_reads;
+        let guard = self.cfg.dropout_guard_permille as u64;
+        if guard == 0 || self.guarded || reads < crate::Config::GUARD_READS {
+            return;
+        }
+        if missed as u64 * 1000 > guard * reads as u64 {
+            self.guarded = true;
+            self.cfg.fast_ramp_corrections = false;
+            self.cfg.posture_gap_us = 0;
+            let f = self.cfg.timer_hz;
+            self.idx.fast_sprint = self
+                .tables
+                .fast
+                .index_for(f, self.cfg.guarded_sprint_speed as u32);
+        }
     }
 
     /// At rest at the goal: plan the way home.

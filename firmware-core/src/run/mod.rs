@@ -157,12 +157,35 @@ pub struct Firmware<'t> {
     half_steps_owed: u8,
     request: (i8, u8),
     aligned: bool,
-    residual_nm: i64,
+    residual_nm: i32,
     facing_out: bool,
     fast_runs_done: u8,
     timing: Timing,
     /// A motor ran dry since the last release (one stall is counted once).
     stalled: bool,
+    /// The side receivers' readings of the walls the vote found at the
+    /// search's decisions, and those that missed ([`Receivers`]).
+    wall_reads: (u16, u16),
+    /// The fast runs are guarded against dropouts ([`Receivers`]).
+    guarded: bool,
+}
+
+/// What the side receivers read of the walls the vote found at the
+/// search's decisions: a healthy receiver sees such a wall in every
+/// reading, one that drops out misses it in about its share of them.
+/// Past 32 768 readings both counts are halved: the share is kept, and
+/// recent readings weigh more.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Receivers {
+    /// Wall-level readings of side walls the vote found.
+    pub reads: u16,
+    /// Those that missed the wall.
+    pub missed: u16,
+    /// The fast runs were guarded: the missed share was over the
+    /// profile's `dropout_guard_permille`, and they drive with
+    /// corrections only while cruising, sprinting to
+    /// `guarded_sprint_speed`.
+    pub guarded: bool,
 }
 
 /// How the main loop kept up with the motors.
@@ -197,6 +220,8 @@ impl<'t> Firmware<'t> {
             || cfg.fast_stair_turn_speed == 0
             || cfg.fast_stair_turn_speed > cfg.fast_turn_speed
             || cfg.fast_sprint_speed < cfg.fast_top_speed
+            || (cfg.dropout_guard_permille > 0
+                && (cfg.guarded_sprint_speed as u32) < cfg.fast_top_speed)
             || cfg.pivot_speed == 0
         {
             return Err(FirmwareError::Geometry);
@@ -261,6 +286,8 @@ impl<'t> Firmware<'t> {
             fast_runs_done: 0,
             timing: Timing::default(),
             stalled: false,
+            wall_reads: (0, 0),
+            guarded: false,
         })
     }
 
@@ -298,6 +325,16 @@ impl<'t> Firmware<'t> {
     /// How the main loop kept up with the motors.
     pub fn timing(&self) -> Timing {
         self.timing
+    }
+
+    /// What the side receivers read of the walls at the search's
+    /// decisions, and whether the fast runs were guarded for it.
+    pub fn receivers(&self) -> Receivers {
+        Receivers {
+            reads: self.wall_reads.0,
+            missed: self.wall_reads.1,
+            guarded: self.guarded,
+        }
     }
 
     /// Whether motion has been decided that the next main-loop pass will
@@ -441,7 +478,9 @@ impl<'t> Firmware<'t> {
     /// [`RunState::Search`]: the brain senses the cell and chooses the
     /// next move, or ends the search.
     fn decide_search(&mut self, nav: Option<&mut dyn Navigator>) {
-        self.brain.sense(self.read_walls());
+        let walls = self.read_walls();
+        self.count_misses(walls);
+        self.brain.sense(walls);
         let decision = match nav {
             None => self.brain.decide(),
             Some(nav) => match nav.next_move(&self.brain) {

@@ -108,10 +108,11 @@ impl Firmware<'_> {
 
     /// Steps for `um` of straight, carrying the rounding to the next one.
     pub(super) fn straight_steps(&mut self, um: u64) -> u32 {
-        let exact = um as i64 * 1000 + self.residual_nm;
+        let exact = um as i64 * 1000 + self.residual_nm as i64;
         let step = self.cfg.step_nm as i64;
         let steps = ((exact + step / 2) / step).max(0);
-        self.residual_nm = exact - steps * step;
+        // Within half a step either side: an i32 holds it.
+        self.residual_nm = (exact - steps * step) as i32;
         steps as u32
     }
 

@@ -253,6 +253,26 @@ impl Firmware<'_> {
         }
     }
 
+    /// Counts the side receivers' wall readings of the walls the vote
+    /// found in `walls`, and those that missed them.
+    pub(super) fn count_misses(&mut self, walls: Walls) {
+        for (k, wall) in [(0, walls.left), (2, walls.right)] {
+            let n = self.samples[k] as u32;
+            if wall && n > 0 {
+                let window = if n >= 32 { u32::MAX } else { (1u32 << n) - 1 };
+                let missed = n - (self.seen[k] & window).count_ones();
+                let (reads, misses) = &mut self.wall_reads;
+                if *reads >= 1 << 15 {
+                    *reads >>= 1;
+                    *misses >>= 1;
+                }
+                // n ≤ 32: no overflow below 2¹⁵ + 32.
+                *reads += n as u16;
+                *misses += missed as u16;
+            }
+        }
+    }
+
     /// A side wall that ends while the vote runs, and stays ended twice as
     /// long as a post's face must, is the post into the cell about to be
     /// entered, passed later than the mouse believed: the readings before

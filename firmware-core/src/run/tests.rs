@@ -50,9 +50,14 @@ fn corridor_firmware(tables: &Tables) -> Firmware<'_> {
 
 /// [`corridor_firmware`] with the constants `cfg`.
 fn corridor_firmware_of(cfg: Config, tables: &Tables) -> Firmware<'_> {
+    Firmware::new(cfg, tables, &corridor_search()).unwrap()
+}
+
+/// The search of [`corridor_firmware`]: a 4 × 4 maze, the goal at (0, 3).
+fn corridor_search() -> SearchConfig {
     let mut goals = CellSet::new();
     goals.insert(Cell::new(0, 3));
-    let search = SearchConfig {
+    SearchConfig {
         width: 4,
         height: 4,
         start: Cell::new(0, 0),
@@ -60,8 +65,7 @@ fn corridor_firmware_of(cfg: Config, tables: &Tables) -> Firmware<'_> {
         goals,
         strategy: Strategy::FloodFrl,
         trips: 4,
-    };
-    Firmware::new(cfg, tables, &search).unwrap()
+    }
 }
 
 #[test]
@@ -1055,4 +1059,60 @@ fn a_diagonal_that_reads_close_for_a_cell_and_a_half_is_no_longer_believed() {
     assert!(stuck(300) > stuck(200) && stuck(200) > stuck(100));
     // Then never again (the heading owed turns some of it back).
     assert!(stuck(600) <= stuck(400) && stuck(400) <= stuck(300));
+}
+
+#[test]
+fn the_fast_runs_are_guarded_once_the_side_receivers_miss_more_of_their_walls_than_the_profile_allows()
+ {
+    let cfg = Config {
+        fast_sprint_speed: 1950,
+        fast_ramp_corrections: true,
+        posture_gap_us: 12_000,
+        dropout_guard_permille: 50,
+        guarded_sprint_speed: 1400,
+        ..THESIS
+    };
+    let tables = Tables::new(&cfg);
+    let f = cfg.timer_hz;
+    // The vote at rest in the corridor, the left receiver's far level
+    // missing the wall in `dropped` of its 32 readings: counted as read.
+    for dropped in [0, 2, 8] {
+        let mut fw = corridor_firmware_of(cfg, &tables);
+        let mut hw = MockBoard::new(f);
+        fw.start(&mut hw);
+        let mut n = 0;
+        for _ in 0..64 {
+            let mut sample = hw.receivers(CORRIDOR);
+            if hw.settings[0] == 0 && n < dropped {
+                sample[0] = false;
+                n += 1;
+            }
+            fw.on_sensors(sample, &mut hw);
+        }
+        fw.count_misses(fw.read_walls());
+        let r = fw.receivers();
+        assert_eq!((r.reads, r.missed), (64, dropped), "{dropped} dropped");
+    }
+    // Judged at the fast run's start: 5 % of 2000 readings missed is
+    // within the guard, 5.05 % is not; fewer than GUARD_READS readings
+    // are not judged.
+    for (reads, missed, guarded) in [(2000, 100, false), (2000, 101, true), (999, 500, false)] {
+        let mut fw = corridor_firmware_of(cfg, &tables);
+        fw.wall_reads = (reads, missed);
+        fw.guard_against_dropouts();
+        assert_eq!(fw.receivers().guarded, guarded, "{missed} of {reads}");
+        let sprint = if guarded { 1400 } else { 1950 };
+        assert_eq!(fw.idx.fast_sprint, tables.fast.index_for(f, sprint));
+        assert_eq!(fw.cfg.fast_ramp_corrections, !guarded);
+        assert_eq!(fw.cfg.posture_gap_us, if guarded { 0 } else { 12_000 });
+    }
+    // A guard with no speed to fall back to is not a build.
+    let no_speed = Config {
+        guarded_sprint_speed: 0,
+        ..cfg
+    };
+    assert!(matches!(
+        Firmware::new(no_speed, &tables, &corridor_search()),
+        Err(FirmwareError::Geometry)
+    ));
 }

@@ -206,6 +206,16 @@ pub struct FirmwareParams {
     /// at its top, and sprint without a cell of cruise (docs/physics.md,
     /// "Corrections on the ramp").
     pub fast_ramp_corrections: bool,
+    /// The share of the side receivers' readings of the walls the search
+    /// found that may miss them (a dropout reads no wall) before the fast
+    /// runs are guarded: corrections only while cruising, the step gap
+    /// alone, sprints to `guarded_sprint_speed` only as far as a cell of
+    /// cruise is left (docs/faults.md, "The dropout guard"). 0: never.
+    #[serde(default)]
+    pub dropout_guard: f64,
+    /// A guarded fast run's sprint speed, steps/s.
+    #[serde(default)]
+    pub guarded_sprint_speed: u16,
     /// Fewest steps between two posture corrections.
     pub posture_gap: u16,
     /// Shortest time between two posture corrections, ms (0: the steps
@@ -289,6 +299,8 @@ impl Robot {
             search_continuous_turns: f.search_continuous_turns,
             fast_continuous_turns: f.fast_continuous_turns,
             fast_ramp_corrections: f.fast_ramp_corrections,
+            dropout_guard_permille: (f.dropout_guard * 1000.0).round() as u16,
+            guarded_sprint_speed: f.guarded_sprint_speed,
             align_um: (align_mm * 1000.0).round() as u32,
             edge_at_front_um: edge(front[1]),
             fast_edge_at_front_um: edge(front[2]),
@@ -528,6 +540,18 @@ impl Robot {
             if !(0.0..=20.0).contains(&v) {
                 return Err((name, format!("a calibration of 0 to 20 mm, got {v}")));
             }
+        }
+        if !(0.0..1.0).contains(&f.dropout_guard) {
+            return Err((
+                "dropout_guard",
+                format!("a share from 0 (off) to below 1, got {}", f.dropout_guard),
+            ));
+        }
+        if f.dropout_guard > 0.0 && (f.guarded_sprint_speed as u32) < f.fast_top_speed {
+            return Err((
+                "guarded_sprint_speed",
+                "at least fast_top_speed when dropout_guard is on".into(),
+            ));
         }
         if !(0.0..=1000.0).contains(&f.posture_gap_ms) {
             return Err((

@@ -170,6 +170,19 @@ fn print_twin(r: &TwinReport, grip_margin: f64) {
             .map_or("-".into(), |ms| format!("{ms:.2} ms")),
         m.stalls
     );
+    let rx = &r.receivers;
+    if let Some(share) = rx.missed_share().filter(|&s| s > 0.0 || rx.guarded) {
+        println!(
+            "receivers: {:.1} % of {} side-wall readings in the search missed their wall{}",
+            100.0 * share,
+            rx.wall_reads,
+            if rx.guarded {
+                "; the fast runs drove guarded (corrections only while cruising)"
+            } else {
+                ""
+            }
+        );
+    }
     let i = &r.injected;
     if r.touches > 0 || *i != Default::default() || r.mislocalised_s.is_some() {
         println!(

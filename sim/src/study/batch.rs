@@ -13,6 +13,7 @@ use serde::Serialize;
 
 use crate::mazefile;
 use crate::scene::Loaded;
+use crate::twin::ReceiversReport;
 use crate::twin::mcu::McuReport;
 use crate::twin::turns::{TurnReport, TurnSummary};
 use crate::twin::{self, Options, RunReport, TimeSplit};
@@ -120,6 +121,9 @@ pub struct Line {
     /// How the main loop kept up with the motors: its longest pass, the
     /// smallest deadline margin, the stalls.
     pub mcu: McuReport,
+    /// The side receivers' readings of the walls the search found, and
+    /// whether the fast runs were guarded.
+    pub receivers: ReceiversReport,
     /// The run's turns, summarised (`--turns`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub turns: Option<TurnSummary>,
@@ -162,6 +166,7 @@ pub fn failed(path: String, why: String) -> Line {
         peak_lateral_mu_g: 0.0,
         maze_time_s: 0.0,
         mcu: McuReport::default(),
+        receivers: ReceiversReport::default(),
         turns: None,
         failed_at: None,
     }
@@ -229,6 +234,7 @@ pub fn run_loaded(
             line.peak_lateral_mu_g = r.peak_lateral_mu_g;
             line.maze_time_s = r.maze_time_s;
             line.mcu = r.mcu;
+            line.receivers = r.receivers;
             line.turns = turns.then(|| TurnSummary::of(&r.turns));
             if !line.clean {
                 line.failed_at = r.trajectory.last().map(|p| [p.x, p.y]);

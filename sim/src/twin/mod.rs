@@ -26,7 +26,7 @@ use firmware_core::{Dir, Firmware, Navigator, Outcome, RunState, Side, Tables};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
-pub use report::{CellTimes, RunReport, TimeSplit, TwinReport};
+pub use report::{CellTimes, ReceiversReport, RunReport, TimeSplit, TwinReport};
 
 use crate::log::record::{Event, Recorder, RunInfo};
 use crate::mms::annotations::Annotations;
@@ -403,6 +403,12 @@ impl Twin<'_, '_> {
         r.lost_steps = self.board.mouse.lost_steps();
         r.outcome = self.fw.outcome().map(Outcome::name);
         r.mcu = self.mcu.report;
+        let rx = self.fw.receivers();
+        r.receivers = ReceiversReport {
+            wall_reads: rx.reads.into(),
+            missed: rx.missed.into(),
+            guarded: rx.guarded,
+        };
         r.known_walls = self.fw.brain().maze().clone();
         let known = self.fw.brain().maze();
         r.map_errors = file

@@ -125,6 +125,26 @@ impl RunReport {
     }
 }
 
+/// The firmware's count of its side receivers' readings of the walls the
+/// search found (at its decisions), and whether that made it guard its
+/// fast runs (a profile's `dropout_guard`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct ReceiversReport {
+    /// Wall-level readings of side walls the vote found.
+    pub wall_reads: u32,
+    /// Those that missed the wall.
+    pub missed: u32,
+    /// The fast runs drove guarded.
+    pub guarded: bool,
+}
+
+impl ReceiversReport {
+    /// The share of the readings that missed, if any were made.
+    pub fn missed_share(&self) -> Option<f64> {
+        (self.wall_reads > 0).then(|| self.missed as f64 / self.wall_reads as f64)
+    }
+}
+
 /// Everything one competition in the twin measured.
 #[derive(Clone, Debug, Serialize)]
 pub struct TwinReport {
@@ -165,6 +185,9 @@ pub struct TwinReport {
     pub failure: Option<String>,
     /// How the main loop kept up with the motors.
     pub mcu: McuReport,
+    /// What the side receivers read of the walls the search found, and
+    /// whether the fast runs were guarded for it.
+    pub receivers: ReceiversReport,
     /// Best run score, s.
     pub best_score_s: Option<f64>,
     /// Every turn of every run, when asked for (`--turns`).
@@ -220,6 +243,7 @@ impl TwinReport {
             fast_path_followed: None,
             failure: None,
             mcu: McuReport::default(),
+            receivers: ReceiversReport::default(),
             best_score_s: None,
             turns: Vec::new(),
             trajectory: Vec::new(),
