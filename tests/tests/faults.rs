@@ -424,3 +424,43 @@ fn one_burst_in_five_lost_on_a_corridor_without_posts_leaves_the_search_clean() 
         assert!(r.mislocalised_s.is_none_or(|t| t > goal_s), "{r:?}");
     }
 }
+
+#[test]
+fn the_sprint_profile_guards_its_fast_run_when_its_side_receivers_drop_out() {
+    // The default scene's sprint profile: its fast runs correct on the ramp and sprint to
+    // 1950 steps/s; at 20 % dropouts its posture misses what it needs at
+    // that speed. Its firmware counts the side receivers' readings of the
+    // walls its search found: healthy, it misses none and sprints; at
+    // 20 % it misses a fifth of them and drives its fast run as the
+    // `fast` profile does, sprinting no faster than 1400 steps/s.
+    let healthy = scene::builtin();
+    assert_eq!(healthy.scene.profile, "sprint");
+    let mut dropping = healthy.clone();
+    dropping.scene.faults.ir_dropout = 0.2;
+    let (a, b) = std::thread::scope(|s| {
+        let a = s.spawn(|| twin::run(&healthy).unwrap());
+        let b = s.spawn(|| twin::run(&dropping).unwrap());
+        (a.join().unwrap(), b.join().unwrap())
+    });
+    assert_clean(&a);
+    assert!(a.receivers.wall_reads > 1000, "{:?}", a.receivers);
+    assert_eq!((a.receivers.missed, a.receivers.guarded), (0, false));
+    assert_clean(&b);
+    let missed = b.receivers.missed_share().unwrap();
+    assert!((0.17..0.23).contains(&missed), "{missed}");
+    assert!(b.receivers.guarded);
+    // Unguarded the fast run's straights reach 1.53 m/s (1950 steps/s);
+    // guarded, no more than 1.10 m/s (1400 steps/s).
+    let top = |r: &TwinReport| {
+        let fast = r.runs.iter().rfind(|run| run.kind == "fast").unwrap();
+        // The trajectory's poses are 10 ms apart, the first at 0.
+        let from = (fast.start_s / 0.01) as usize;
+        let to = ((fast.start_s + fast.time_s) / 0.01) as usize;
+        r.trajectory[from..to]
+            .windows(2)
+            .map(|w| (w[1].x - w[0].x).hypot(w[1].y - w[0].y) / 0.01)
+            .fold(0.0, f64::max)
+    };
+    assert!(top(&a) > 1.3, "{}", top(&a));
+    assert!(top(&b) < 1.15, "{}", top(&b));
+}

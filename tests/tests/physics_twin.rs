@@ -73,13 +73,15 @@ fn the_default_scene_searches_and_makes_a_clean_fast_run_on_the_plan() {
 
 #[test]
 fn the_sprint_profile_sprints_its_straights_cleanly_inside_the_grip_margin() {
-    // The default scene with the `sprint` profile (corrections on the
-    // ramp, sprints to 1950 steps/s): the same search, a fast run on the
-    // same plan, clean and faster, its straights nearer their envelope,
-    // its accelerations inside the margin.
-    let fast = scene::builtin();
-    let mut sprint = fast.clone();
-    sprint.scene.profile = "sprint".into();
+    // The default scene's `sprint` profile (corrections on the ramp,
+    // sprints to 1950 steps/s) against the `fast` profile (corrections
+    // only while cruising): the same search, a fast run on the same plan,
+    // clean and faster, its straights nearer their envelope, its
+    // accelerations inside the margin.
+    let sprint = scene::builtin();
+    assert_eq!(sprint.scene.profile, "sprint");
+    let mut fast = sprint.clone();
+    fast.scene.profile = "fast".into();
     let (a, b) = (twin::run(&fast).unwrap(), twin::run(&sprint).unwrap());
     assert!(b.clean(), "{:?}", b.failure);
     assert_eq!(b.fast_path_followed, Some(true));
@@ -228,7 +230,7 @@ fn a_half_size_maze_is_driven_at_the_robots_classic_pitch() {
 }
 
 #[test]
-fn a_half_size_search_decides_in_time_at_the_fast_profiles_speed() {
+fn a_half_size_search_decides_in_time_at_the_default_profiles_speed() {
     // A search decision floods a 32 × 32 maze several times. At 400 steps/s
     // its eight steps of look-ahead are 20 ms: when every flood level
     // advanced all 32 rows, the decisions of the optimal search's late
@@ -240,7 +242,7 @@ fn a_half_size_search_decides_in_time_at_the_fast_profiles_speed() {
     };
     let mut loaded = scene::builtin();
     loaded.maze = mazefile::read(&dir.join("japan2024hef.txt")).unwrap();
-    assert_eq!(loaded.scene.profile, "fast");
+    assert_eq!(loaded.scene.profile, "sprint");
     let r = twin::run(&loaded).unwrap();
     assert_eq!(r.mcu.stalls, 0, "{:?}", r.mcu);
     assert!(

@@ -107,6 +107,12 @@ fn an_impossible_robot_value_is_named_with_what_was_expected() {
             "fast_sprint_speed: 900",
             "fast_sprint_speed",
         ),
+        ("dropout_guard: 0.05", "dropout_guard: 1.5", "dropout_guard"),
+        (
+            "guarded_sprint_speed: 1400",
+            "guarded_sprint_speed: 900",
+            "guarded_sprint_speed",
+        ),
         (
             "skids_mm: [(45.0, 0.0), (-40.0, 0.0)]",
             "skids_mm: [(-40.0, 0.0)]",
@@ -144,7 +150,7 @@ fn a_profile_the_robot_does_not_have_is_named_with_its_line_and_the_profiles() {
         include_str!("../../scenes/mazes/twin-2013.txt"),
     )
     .unwrap();
-    let text = SCENE.replace("profile: \"fast\",", "profile: \"warp\",");
+    let text = SCENE.replace("profile: \"sprint\",", "profile: \"warp\",");
     assert!(text.contains("warp"));
     std::fs::write(dir.join("s.ron"), &text).unwrap();
     let e = scene::load(&dir.join("s.ron")).unwrap_err().to_string();
