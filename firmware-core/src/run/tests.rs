@@ -95,6 +95,22 @@ fn a_straight_start_drives_half_a_cell_to_the_first_decision() {
     assert_eq!(hw.steps[0], 115 - LOOKAHEAD as i64);
 }
 
+/// The start key in the corridor and the vote at rest, the left
+/// receiver's far (wall) level missing the wall in the first `dropouts`
+/// of the 32 periods it is read in (every other one of 64).
+fn start_dropping_left(fw: &mut Firmware, hw: &mut MockBoard, dropouts: u16) {
+    fw.start(hw);
+    let mut dropped = 0;
+    for _ in 0..64 {
+        let mut sample = hw.receivers(CORRIDOR);
+        if hw.settings[0] == 0 && dropped < dropouts {
+            sample[0] = false;
+            dropped += 1;
+        }
+        fw.on_sensors(sample, hw);
+    }
+}
+
 #[test]
 fn a_wall_is_seen_in_three_eighths_of_the_last_thirty_two_readings() {
     let tables = Tables::new(&THESIS);
@@ -105,16 +121,7 @@ fn a_wall_is_seen_in_three_eighths_of_the_last_thirty_two_readings() {
         // far (wall) level is read in (every other one of 64): seen in 12
         // of them it is a wall, in 11 the start cell has no left wall, a
         // sensor fault.
-        fw.start(&mut hw);
-        let mut dropped = 0;
-        for _ in 0..64 {
-            let mut sample = hw.receivers(CORRIDOR);
-            if hw.settings[0] == 0 && dropped < dropouts {
-                sample[0] = false;
-                dropped += 1;
-            }
-            fw.on_sensors(sample, &mut hw);
-        }
+        start_dropping_left(&mut fw, &mut hw, dropouts);
         fw.poll(&mut hw);
         fw.poll(&mut hw);
         let want = if fault {
@@ -1079,16 +1086,7 @@ fn the_fast_runs_are_guarded_once_the_side_receivers_miss_more_of_their_walls_th
     for dropped in [0, 2, 8] {
         let mut fw = corridor_firmware_of(cfg, &tables);
         let mut hw = MockBoard::new(f);
-        fw.start(&mut hw);
-        let mut n = 0;
-        for _ in 0..64 {
-            let mut sample = hw.receivers(CORRIDOR);
-            if hw.settings[0] == 0 && n < dropped {
-                sample[0] = false;
-                n += 1;
-            }
-            fw.on_sensors(sample, &mut hw);
-        }
+        start_dropping_left(&mut fw, &mut hw, dropped);
         fw.count_misses(fw.read_walls());
         let r = fw.receivers();
         assert_eq!((r.reads, r.missed), (64, dropped), "{dropped} dropped");
