@@ -287,11 +287,13 @@ fn slip_beyond_the_posture_correction_is_noticed_and_the_mouse_stops() {
     assert_stopped_safely(&r, &["lost", "stuck"]);
 }
 
-/// Records the firmware's known sides at each map change, and the touches.
+/// Records the firmware's known sides at each map change, the touches
+/// and the dropout guard's events.
 #[derive(Default)]
 struct Known {
     maps: Vec<(f64, usize)>,
     touches: Vec<f64>,
+    guarded: Vec<(f64, String)>,
 }
 
 impl Recorder for Known {
@@ -307,8 +309,10 @@ impl Recorder for Known {
     }
     fn steps(&mut self, _: f64, _: &Maze, _: &StepMap) {}
     fn event(&mut self, t_s: f64, event: &Event) {
-        if let Event::Touch(..) = event {
-            self.touches.push(t_s);
+        match event {
+            Event::Touch(..) => self.touches.push(t_s),
+            Event::Guarded(_) => self.guarded.push((t_s, event.describe().1)),
+            _ => {}
         }
     }
     fn annotations(&mut self, _: f64, _: &mousetwin::mms::annotations::Annotations) {}
@@ -437,11 +441,31 @@ fn the_sprint_profile_guards_its_fast_run_when_its_side_receivers_drop_out() {
     assert_eq!(healthy.scene.profile, "sprint");
     let mut dropping = healthy.clone();
     dropping.scene.faults.ir_dropout = 0.2;
-    let (a, b) = std::thread::scope(|s| {
-        let a = s.spawn(|| twin::run(&healthy).unwrap());
-        let b = s.spawn(|| twin::run(&dropping).unwrap());
+    let logged = |loaded: &Loaded| {
+        let mut known = Known::default();
+        let options = Options {
+            recorders: vec![&mut known],
+            ..Options::default()
+        };
+        let r = twin::run_with(loaded, options).unwrap();
+        (r, known.guarded)
+    };
+    let ((a, a_log), (b, b_log)) = std::thread::scope(|s| {
+        let a = s.spawn(|| logged(&healthy));
+        let b = s.spawn(|| logged(&dropping));
         (a.join().unwrap(), b.join().unwrap())
     });
+    // The logs say so once, as the fast run sets off.
+    assert!(a_log.is_empty(), "{a_log:?}");
+    let fast = b.runs.iter().rfind(|run| run.kind == "fast").unwrap();
+    assert_eq!(b_log.len(), 1, "{b_log:?}");
+    let (t, line) = &b_log[0];
+    assert!(
+        *t <= fast.start_s && *t > fast.start_s - 1.0,
+        "{t} {}",
+        fast.start_s
+    );
+    assert!(line.starts_with("fast runs guarded: "), "{line}");
     assert_clean(&a);
     assert!(a.receivers.wall_reads > 1000, "{:?}", a.receivers);
     assert_eq!((a.receivers.missed, a.receivers.guarded), (0, false));

@@ -120,6 +120,9 @@ pub enum Event {
     Touch(u32, String),
     /// A turn measured (`--turns`): its line of the turn table.
     Turn(String),
+    /// The firmware guards its fast runs against dropouts: the share of
+    /// its side receivers' wall readings that missed.
+    Guarded(f64),
     /// The competition ended; why, if it failed.
     End(Option<String>),
 }
@@ -153,6 +156,13 @@ impl Event {
             ),
             Event::LostSteps(n) => (Level::Warning, format!("{n} steps lost")),
             Event::Turn(line) => (Level::Info, format!("turn: {line}")),
+            Event::Guarded(share) => (
+                Level::Warning,
+                format!(
+                    "fast runs guarded: {:.1} % of the side receivers' wall readings missed",
+                    100.0 * share
+                ),
+            ),
             Event::End(None) => (Level::Info, "run end".into()),
             Event::End(Some(why)) => (Level::Error, format!("run end: {why}")),
         }

@@ -146,6 +146,7 @@ pub fn run_with(loaded: &Loaded, mut options: Options) -> Result<TwinReport, Twi
         mu_g: robot.tyre_mu * crate::robot::G,
         step_index: 0,
         notes_logged: 0,
+        guard_logged: false,
     };
     twin.power_up();
     while !twin.judge.at_rest() && twin.report.failure.is_none() {
@@ -213,6 +214,8 @@ struct Twin<'a, 't> {
     step_index: u64,
     /// The version of the mouse's annotations last logged.
     notes_logged: u64,
+    /// The firmware's dropout guard was logged.
+    guard_logged: bool,
 }
 
 impl Twin<'_, '_> {
@@ -323,6 +326,12 @@ impl Twin<'_, '_> {
         self.watch
             .decisions(&self.fw, p, t, file, &mut self.report, &mut self.events);
         self.watch.state_changes(&self.fw, &mut self.report);
+        let rx = self.fw.receivers();
+        if rx.guarded && !self.guard_logged {
+            self.guard_logged = true;
+            let share = rx.missed as f64 / rx.reads.max(1) as f64;
+            self.events.push(t, Event::Guarded(share));
+        }
         let cell = p.cell();
         if self.judge.changed_cell(cell) {
             self.watch.cell_entered(cell, file.start, t);
