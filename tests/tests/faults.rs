@@ -6,6 +6,7 @@ use firmware_core::{Dir, Maze, Side, StepMap};
 use mousetwin::fault::{Dropped, Faults, Glints, Slippery, Stuck};
 use mousetwin::log::record::{Event, Frame, Recorder, RunInfo};
 use mousetwin::scene::{self, Loaded};
+use mousetwin::study::batch;
 use mousetwin::twin::{self, Options, TwinReport};
 
 fn with(faults: Faults, touches: u8) -> Loaded {
@@ -487,4 +488,11 @@ fn the_sprint_profile_guards_its_fast_run_when_its_side_receivers_drop_out() {
     };
     assert!(top(&a) > 1.3, "{}", top(&a));
     assert!(top(&b) < 1.15, "{}", top(&b));
+    // A batch's summary counts the guarded mazes.
+    let lines: Vec<_> = [&healthy, &dropping]
+        .iter()
+        .map(|l| batch::run_loaded(l, "twin-2013.txt", None, false).unwrap())
+        .collect();
+    let s = batch::Summary::of(&lines);
+    assert_eq!((s.clean, s.guarded), (2, 1));
 }

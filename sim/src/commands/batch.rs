@@ -109,6 +109,12 @@ impl Batch {
                 .map_or("-".into(), |m| format!("{m:.2} ms")),
             s.stalled
         );
+        if s.guarded > 0 {
+            eprintln!(
+                "fast runs guarded against dropouts (the side receivers missed more of their walls than the profile's dropout_guard) in {} mazes",
+                s.guarded
+            );
+        }
         if let Some(w) = &s.worst_turns {
             print_worst_turns(w);
         }

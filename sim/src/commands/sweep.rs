@@ -103,20 +103,21 @@ impl Sweep {
 /// A summary line per combination (standard error).
 fn print_rows(rows: &[Row]) {
     eprintln!(
-        "{:<40} {:>9} {:>9} {:>10} {:>10}  failures",
-        "parameters", "clean", "of", "search s", "fast s"
+        "{:<40} {:>9} {:>9} {:>10} {:>10} {:>8}  failures",
+        "parameters", "clean", "of", "search s", "fast s", "guarded"
     );
     for r in rows {
         let name: Vec<_> = r.params.iter().map(|(n, v)| format!("{n}={v}")).collect();
         let s = &r.summary;
         let kinds: Vec<_> = s.failures.iter().map(|(k, n)| format!("{k} {n}")).collect();
         eprintln!(
-            "{:<40} {:>9} {:>9} {:>10} {:>10}  {}",
+            "{:<40} {:>9} {:>9} {:>10} {:>10} {:>8}  {}",
             name.join(" "),
             s.clean,
             s.solvable,
             s.mean_search_s.map_or("-".into(), |t| format!("{t:.2}")),
             s.mean_fast_s.map_or("-".into(), |t| format!("{t:.2}")),
+            s.guarded,
             kinds.join(", ")
         );
     }

@@ -314,6 +314,8 @@ pub struct Summary {
     pub simulated_s: f64,
     /// Mazes in which a motor ran out of motion the main loop owed it.
     pub stalled: usize,
+    /// Mazes whose fast runs the firmware guarded against dropouts.
+    pub guarded: usize,
     /// The longest main-loop pass of the batch, ms.
     pub longest_pass_ms: f64,
     /// The smallest deadline margin of the batch, ms.
@@ -378,6 +380,7 @@ impl Summary {
         for l in lines {
             s.simulated_s += l.maze_time_s;
             s.stalled += (l.mcu.stalls > 0) as usize;
+            s.guarded += l.receivers.guarded as usize;
             s.longest_pass_ms = s.longest_pass_ms.max(l.mcu.longest_pass_ms);
             if let Some(m) = l.mcu.smallest_margin_ms {
                 s.smallest_margin_ms = Some(s.smallest_margin_ms.map_or(m, |x: f64| x.min(m)));
