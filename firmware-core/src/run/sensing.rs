@@ -243,8 +243,7 @@ impl Firmware<'_> {
     pub(super) fn read_walls(&self) -> Walls {
         let wall = |i: usize| {
             let n = self.samples[i].max(1) as u32;
-            let window = if n >= 32 { u32::MAX } else { (1u32 << n) - 1 };
-            8 * (self.seen[i] & window).count_ones() >= 3 * n
+            8 * self.seen_in(i, n) >= 3 * n
         };
         Walls {
             left: wall(0),
@@ -253,14 +252,20 @@ impl Firmware<'_> {
         }
     }
 
+    /// Of wall sensor `i`'s last `n` readings (0 left, 1 front, 2 right),
+    /// those that saw a wall.
+    fn seen_in(&self, i: usize, n: u32) -> u32 {
+        let window = if n >= 32 { u32::MAX } else { (1u32 << n) - 1 };
+        (self.seen[i] & window).count_ones()
+    }
+
     /// Counts the side receivers' wall readings of the walls the vote
     /// found in `walls`, and those that missed them.
     pub(super) fn count_misses(&mut self, walls: Walls) {
         for (k, wall) in [(0, walls.left), (2, walls.right)] {
             let n = self.samples[k] as u32;
             if wall && n > 0 {
-                let window = if n >= 32 { u32::MAX } else { (1u32 << n) - 1 };
-                let missed = n - (self.seen[k] & window).count_ones();
+                let missed = n - self.seen_in(k, n);
                 let (reads, misses) = &mut self.wall_reads;
                 if *reads >= 1 << 15 {
                     *reads >>= 1;

@@ -15,8 +15,8 @@ use crate::robot::Stepper;
 /// sin(x), to 1e−15: for |x| ≤ 3π/2 (the load angle within the cycle the
 /// rotor is in, a step either side) the series to x¹⁹ after folding to
 /// [−π/2, π/2], else libm's. In the rotor's sub-step libm's call was the
-/// largest single cost: without it `mousetwin bench realtime`'s closed
-/// loop takes 4–6 % less CPU time.
+/// largest single cost (3.5 % of a default run's `perf` samples); the
+/// series takes the rotor step from 307 M to 272 M instructions.
 #[inline]
 fn sine(x: f64) -> f64 {
     use std::f64::consts::FRAC_PI_2;

@@ -326,11 +326,11 @@ impl Twin<'_, '_> {
         self.watch
             .decisions(&self.fw, p, t, file, &mut self.report, &mut self.events);
         self.watch.state_changes(&self.fw, &mut self.report);
-        let rx = self.fw.receivers();
-        if rx.guarded && !self.guard_logged {
+        if !self.guard_logged && self.fw.receivers().guarded {
             self.guard_logged = true;
-            let share = rx.missed as f64 / rx.reads.max(1) as f64;
-            self.events.push(t, Event::Guarded(share));
+            let rx = ReceiversReport::from(self.fw.receivers());
+            self.events
+                .push(t, Event::Guarded(rx.missed_share().unwrap_or(0.0)));
         }
         let cell = p.cell();
         if self.judge.changed_cell(cell) {
@@ -412,12 +412,7 @@ impl Twin<'_, '_> {
         r.lost_steps = self.board.mouse.lost_steps();
         r.outcome = self.fw.outcome().map(Outcome::name);
         r.mcu = self.mcu.report;
-        let rx = self.fw.receivers();
-        r.receivers = ReceiversReport {
-            wall_reads: rx.reads.into(),
-            missed: rx.missed.into(),
-            guarded: rx.guarded,
-        };
+        r.receivers = self.fw.receivers().into();
         r.known_walls = self.fw.brain().maze().clone();
         let known = self.fw.brain().maze();
         r.map_errors = file

@@ -138,6 +138,16 @@ pub struct ReceiversReport {
     pub guarded: bool,
 }
 
+impl From<firmware_core::Receivers> for ReceiversReport {
+    fn from(r: firmware_core::Receivers) -> ReceiversReport {
+        ReceiversReport {
+            wall_reads: r.reads.into(),
+            missed: r.missed.into(),
+            guarded: r.guarded,
+        }
+    }
+}
+
 impl ReceiversReport {
     /// The share of the readings that missed, if any were made.
     pub fn missed_share(&self) -> Option<f64> {
