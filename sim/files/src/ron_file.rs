@@ -70,12 +70,17 @@ pub fn read_text(path: &Path) -> Result<String, RonError> {
     })
 }
 
-/// Parses RON text into `T`; `path` names it in errors.
+/// Parses RON text into `T`; `path` names it in errors. An optional
+/// field may be written bare (`fast_turn_straight_mm: 25.0`) or as
+/// `Some(…)`.
 pub fn parse<T: serde::de::DeserializeOwned>(path: &Path, text: &str) -> Result<T, RonError> {
-    ron::from_str(text).map_err(|e| RonError::Syntax {
-        file: path.to_path_buf(),
-        line: e.span.start.line,
-        column: e.span.start.col,
-        message: e.code.to_string(),
-    })
+    ron::Options::default()
+        .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
+        .from_str(text)
+        .map_err(|e| RonError::Syntax {
+            file: path.to_path_buf(),
+            line: e.span.start.line,
+            column: e.span.start.col,
+            message: e.code.to_string(),
+        })
 }
