@@ -42,9 +42,12 @@ pub struct Config {
     /// straights beside the arcs are too short for the walls to fix the
     /// mouse between them (at most [`Config::fast_turn_speed`]).
     pub fast_stair_turn_speed: u32,
-    /// Straight before and after a continuous turn's arc, µm: the arc's
-    /// radius is half a cell less this.
-    pub turn_straight_um: u32,
+    /// Straight before and after a search turn's arc, µm: the arc's
+    /// radius is half a cell less this (a u16: at most 65 mm, and the
+    /// firmware's RAM is full).
+    pub turn_straight_um: u16,
+    /// [`Config::turn_straight_um`] for fast-run turns, µm.
+    pub fast_turn_straight_um: u16,
     /// Turn calibration: the arc's radius is made this much smaller, µm,
     /// so that it does not end outside its line (the tyres' lateral give
     /// and the yaw lag carry the mouse out; thesis §4.3: "the real K
@@ -134,9 +137,26 @@ impl Config {
         (half / counts.max(1)).min(u16::MAX as u32) as u16
     }
 
-    /// Inner and outer wheel radii of a continuous 90° turn, µm.
-    pub(crate) fn turn_radii(&self) -> (u64, u64) {
-        let radius = (self.cell_mm as u64 * 500).saturating_sub(self.turn_straight_um as u64);
+    /// The straight before and after a continuous 90° turn's arc (a fast
+    /// run's if `fast`, else the search's), µm.
+    pub const fn turn_straight(&self, fast: bool) -> u64 {
+        if fast {
+            self.fast_turn_straight_um as u64
+        } else {
+            self.turn_straight_um as u64
+        }
+    }
+
+    /// The radius of a continuous 90° turn's arc (a fast run's if `fast`,
+    /// else the search's), µm: half a cell less its straights.
+    const fn turn_radius(&self, fast: bool) -> u64 {
+        (self.cell_mm as u64 * 500).saturating_sub(self.turn_straight(fast))
+    }
+
+    /// Inner and outer wheel radii of a continuous 90° turn (a fast
+    /// run's if `fast`, else the search's), µm.
+    pub(crate) fn turn_radii(&self, fast: bool) -> (u64, u64) {
+        let radius = self.turn_radius(fast);
         let half_track = self.track_um as u64 / 2;
         (radius.saturating_sub(half_track), radius + half_track)
     }
@@ -146,9 +166,10 @@ impl Config {
     /// Δ = v·b/R (b half the track, R the turn's radius) over the body's
     /// whole yaw period (twice [`Config::yaw_half_period_us`]), so that the
     /// yaw rate's ramp leaves no ringing behind it (a ramp as long as the
-    /// mode's period excites none). Without a yaw period, over 0.1 s.
-    pub const fn turn_accel(&self, speed: u32) -> u32 {
-        let radius = (self.cell_mm as u64 * 500).saturating_sub(self.turn_straight_um as u64);
+    /// mode's period excites none). Without a yaw period, over 0.1 s. A
+    /// fast run's turn if `fast`, else the search's.
+    pub const fn turn_accel(&self, speed: u32, fast: bool) -> u32 {
+        let radius = self.turn_radius(fast);
         let delta =
             speed as u64 * (self.track_um as u64 / 2) / if radius == 0 { 1 } else { radius };
         let period_us = if self.yaw_half_period_us == 0 {
@@ -160,10 +181,11 @@ impl Config {
         if beta == 0 { 1 } else { beta as u32 }
     }
 
-    /// A continuous turn's geometry, its radius drawn in by `inset_um`,
-    /// a clothoid or the thesis' turn.
-    pub fn turn_geometry(&self, inset_um: i64, clothoid: bool) -> Geometry {
-        let (r1, r2) = self.turn_radii();
+    /// A continuous turn's geometry (a fast run's if `fast`, else the
+    /// search's), its radius drawn in by `inset_um`, a clothoid or the
+    /// thesis' turn.
+    pub fn turn_geometry(&self, inset_um: i64, clothoid: bool, fast: bool) -> Geometry {
+        let (r1, r2) = self.turn_radii(fast);
         Geometry {
             radius_um: ((r1 + r2) / 2).saturating_add_signed(-inset_um),
             half_track_um: self.track_um as u64 / 2,
@@ -178,7 +200,7 @@ impl Config {
     /// the outer wheel's in the thesis' turns).
     pub fn fast_limits(&self) -> MotionLimits {
         let mm_s = |steps: u32| (steps as u64 * self.step_nm as u64 / 1_000_000) as u32;
-        let (r1, r2) = self.turn_radii();
+        let (r1, r2) = self.turn_radii(true);
         let turn_centre = if self.fast_clothoid_turns {
             self.fast_turn_speed
         } else {
@@ -215,8 +237,11 @@ impl Tables {
         Tables {
             search: AccelTable::new(cfg.timer_hz, cfg.search_accel),
             fast: AccelTable::new(cfg.timer_hz, cfg.fast_accel),
-            search_turn: AccelTable::new(cfg.timer_hz, cfg.turn_accel(cfg.search_turn_speed)),
-            fast_turn: AccelTable::new(cfg.timer_hz, cfg.turn_accel(cfg.fast_turn_speed)),
+            search_turn: AccelTable::new(
+                cfg.timer_hz,
+                cfg.turn_accel(cfg.search_turn_speed, false),
+            ),
+            fast_turn: AccelTable::new(cfg.timer_hz, cfg.turn_accel(cfg.fast_turn_speed, true)),
         }
     }
 }
@@ -230,4 +255,27 @@ pub enum FirmwareError {
     /// staircase turn speed above the fast-run turn speed, or a sprint
     /// speed below the fast-run top speed.
     Geometry,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mock::THESIS;
+
+    #[test]
+    fn the_search_and_the_fast_runs_turn_on_arcs_of_their_own_straights() {
+        // The `sprint` profile: the search's arcs with 40 mm straights
+        // (50 mm radius), the fast runs' with 25 mm (65 mm).
+        let cfg = Config {
+            turn_straight_um: 40_000,
+            fast_turn_straight_um: 25_000,
+            ..THESIS
+        };
+        assert_eq!(cfg.turn_geometry(0, true, false).radius_um, 50_000);
+        assert_eq!(cfg.turn_geometry(0, true, true).radius_um, 65_000);
+        assert_eq!(cfg.turn_radii(false), (14_000, 86_000));
+        // The wheels part over the same yaw period: faster on the tighter
+        // arc.
+        assert!(cfg.turn_accel(450, false) > cfg.turn_accel(450, true));
+    }
 }

@@ -31,6 +31,7 @@ pub const THESIS: Config = Config {
     fast_stair_turn_speed: 200,
     pivot_speed: 300,
     turn_straight_um: 25_000,
+    fast_turn_straight_um: 25_000,
     turn_inset_um: 300,
     turn_lag_um: 1_600,
     fast_turn_inset_um: -800,

@@ -220,11 +220,11 @@ mod tests {
             cfg.search_clothoid_turns
         };
         let arc = cfg
-            .turn_geometry(0, clothoid)
+            .turn_geometry(0, clothoid, fast)
             .arc(table, entry, turn_table, Rel::Right);
         let step = cfg.step_nm as f64 / 1e6;
         let b = cfg.track_um as f64 / 1000.0;
-        let lead = cfg.turn_straight_um as f64 / 1000.0 - arc.shorten_um as f64 / 1000.0;
+        let lead = cfg.turn_straight(fast) as f64 / 1000.0 - arc.shorten_um as f64 / 1000.0;
         // Both wheels at speed at the arc's start.
         let mut events = Vec::new();
         for (w, leg) in arc.legs.iter().enumerate() {

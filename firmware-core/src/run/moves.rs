@@ -138,13 +138,13 @@ impl Firmware<'_> {
                 let (inset, lag) = self.turn_calibration();
                 // The arc's radius is drawn in by the inset; clothoids
                 // shorten the straights beside it.
-                let arc = self.cfg.turn_geometry(inset, self.clothoid_turns()).arc(
-                    self.table(),
-                    speed,
-                    self.turn_table(),
-                    mv.turn,
-                );
-                let lead = (self.cfg.turn_straight_um as u64)
+                let arc = self
+                    .cfg
+                    .turn_geometry(inset, self.clothoid_turns(), self.fast_table)
+                    .arc(self.table(), speed, self.turn_table(), mv.turn);
+                let lead = self
+                    .cfg
+                    .turn_straight(self.fast_table)
                     .saturating_add_signed(-(arc.shorten_um as i64));
                 if lead > 0 {
                     let kind = if self.read_walls().front {

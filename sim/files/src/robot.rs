@@ -175,9 +175,12 @@ pub struct FirmwareParams {
     pub fast_stair_turn_speed: u32,
     /// Pivot peak wheel speed, steps/s.
     pub pivot_speed: u32,
-    /// Straight before and after a continuous turn's arc, mm (the arc's
+    /// Straight before and after a search turn's arc, mm (the arc's
     /// radius is half a cell less this).
     pub turn_straight_mm: f64,
+    /// `turn_straight_mm` for fast-run turns (absent: the same).
+    #[serde(default)]
+    pub fast_turn_straight_mm: Option<f64>,
     /// Turn calibration: the arc drawn in by this much, mm (the twin's
     /// open-floor arc ends this far outside its line).
     pub turn_inset_mm: f64,
@@ -227,6 +230,17 @@ pub struct FirmwareParams {
     pub yaw_half_period_ms: f64,
     /// Time kept in hand to start a fast run, s.
     pub reserve_s: f64,
+}
+
+impl FirmwareParams {
+    /// The straight before and after a turn's arc, mm: a fast run's if
+    /// `fast`, else the search's.
+    pub fn turn_straight(&self, fast: bool) -> f64 {
+        match (fast, self.fast_turn_straight_mm) {
+            (true, Some(mm)) => mm,
+            _ => self.turn_straight_mm,
+        }
+    }
 }
 
 impl Robot {
@@ -289,7 +303,8 @@ impl Robot {
             fast_turn_speed: f.fast_turn_speed,
             fast_stair_turn_speed: f.fast_stair_turn_speed,
             pivot_speed: f.pivot_speed,
-            turn_straight_um: (f.turn_straight_mm.clamp(0.0, 40.0) * 1000.0).round() as u32,
+            turn_straight_um: (f.turn_straight_mm.clamp(0.0, 40.0) * 1000.0).round() as u16,
+            fast_turn_straight_um: (f.turn_straight(true).clamp(0.0, 40.0) * 1000.0).round() as u16,
             turn_inset_um: (f.turn_inset_mm * 1000.0).round() as i32,
             turn_lag_um: (f.turn_lag_mm * 1000.0).round() as u32,
             fast_turn_inset_um: (f.fast_turn_inset_mm * 1000.0).round() as i32,
@@ -320,33 +335,29 @@ impl Robot {
     pub fn planned_accelerations(&self, f: &FirmwareParams, cell_mm: f64) -> (f64, f64) {
         let straight = f.fast_accel.max(f.search_accel) as f64 * self.step_m();
         let lateral = self
-            .turn_lateral_m_s2(
-                f,
-                f.search_turn_speed as f64,
-                cell_mm,
-                f.search_clothoid_turns,
-            )
-            .max(self.turn_lateral_m_s2(
-                f,
-                f.fast_turn_speed as f64,
-                cell_mm,
-                f.fast_clothoid_turns,
-            ));
+            .turn_lateral_m_s2(f, f.search_turn_speed as f64, cell_mm, false)
+            .max(self.turn_lateral_m_s2(f, f.fast_turn_speed as f64, cell_mm, true));
         (straight, lateral)
     }
 
     /// The lateral acceleration v²/R at the axle midpoint of profile `f`'s
-    /// continuous turn (radius half a cell less its straights) at a turn
-    /// speed of `steps_s` (the outer wheel's in the thesis' turns, the
-    /// centre's in clothoids), in a maze of `cell_mm` pitch, m/s².
+    /// continuous turn (a fast run's if `fast`, else the search's; radius
+    /// half a cell less its straights) at a turn speed of `steps_s` (the
+    /// outer wheel's in the thesis' turns, the centre's in clothoids), in
+    /// a maze of `cell_mm` pitch, m/s².
     pub fn turn_lateral_m_s2(
         &self,
         f: &FirmwareParams,
         steps_s: f64,
         cell_mm: f64,
-        clothoid: bool,
+        fast: bool,
     ) -> f64 {
-        let r = (cell_mm / 2.0 - f.turn_straight_mm) / 1000.0;
+        let clothoid = if fast {
+            f.fast_clothoid_turns
+        } else {
+            f.search_clothoid_turns
+        };
+        let r = (cell_mm / 2.0 - f.turn_straight(fast)) / 1000.0;
         let centre = if clothoid {
             steps_s * self.step_m()
         } else {
@@ -517,13 +528,16 @@ impl Robot {
         if self.track_mm >= 180.0 {
             return Err(("track_mm", "a track narrower than a cell".into()));
         }
-        if !(0.0..=40.0).contains(&f.turn_straight_mm)
-            || self.track_mm / 2.0 + f.turn_straight_mm >= 90.0
-        {
-            return Err((
-                "turn_straight_mm",
-                "0 to 40 mm, leaving the inner wheel a turn radius above 0".into(),
-            ));
+        for (name, v) in [
+            ("turn_straight_mm", f.turn_straight_mm),
+            ("fast_turn_straight_mm", f.turn_straight(true)),
+        ] {
+            if !(0.0..=40.0).contains(&v) || self.track_mm / 2.0 + v >= 90.0 {
+                return Err((
+                    name,
+                    "0 to 40 mm, leaving the inner wheel a turn radius above 0".into(),
+                ));
+            }
         }
         for (name, v) in [
             ("turn_inset_mm", f.turn_inset_mm),

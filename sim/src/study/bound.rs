@@ -256,7 +256,7 @@ pub fn bound(
     cell_m: f64,
     share: f64,
 ) -> Option<Bound> {
-    let samples = curvature(cells, cell_m, profile.turn_straight_mm / 1000.0)?;
+    let samples = curvature(cells, cell_m, profile.turn_straight(true) / 1000.0)?;
     let kappa: Vec<f64> = samples.iter().map(|s| s.0).collect();
     let body = Body::of(robot, share);
     let n = kappa.len();

@@ -496,9 +496,12 @@ pub fn arc_offset(robot: &Robot, profile: &FirmwareParams, turn: TurnOf) -> ArcO
             TurnOf::FastRun => (&tables.fast, &tables.fast_turn),
         };
         let entry = table.index_for(cfg.timer_hz, rate as u32);
-        let arc = cfg
-            .turn_geometry(0, true)
-            .arc(table, entry, turn_table, Rel::Right);
+        let arc = cfg.turn_geometry(0, true, turn == TurnOf::FastRun).arc(
+            table,
+            entry,
+            turn_table,
+            Rel::Right,
+        );
         let f = cfg.timer_hz as f64;
         for (leg, (t, train)) in arc
             .legs
@@ -515,7 +518,7 @@ pub fn arc_offset(robot: &Robot, profile: &FirmwareParams, turn: TurnOf) -> ArcO
         // The thesis' turn as the firmware draws it (`Profile::Scaled`),
         // timed here at the exact turn speed.
         let (half_cell, half_track) = (
-            0.09 - profile.turn_straight_mm / 1000.0,
+            0.09 - profile.turn_straight(turn == TurnOf::FastRun) / 1000.0,
             robot.track_mm / 2000.0,
         );
         let quarter = |r: f64| (std::f64::consts::FRAC_PI_2 * r / step).round() as usize;
@@ -883,12 +886,10 @@ pub struct ProfileLimits {
 
 /// A profile's motion against the grip margin and the pull-out curve.
 pub fn profile_limits(robot: &Robot, name: &str, f: &FirmwareParams) -> ProfileLimits {
-    let lateral =
-        |steps: u32, clothoid: bool| robot.turn_lateral_m_s2(f, steps as f64, 180.0, clothoid);
+    let lateral = |steps: u32, fast: bool| robot.turn_lateral_m_s2(f, steps as f64, 180.0, fast);
     let margin = robot.grip_margin * robot.tyre_mu * G;
     // v²/R grows with the square of the wheels' speed.
-    let fast = f.fast_clothoid_turns;
-    let speed_at_margin = (margin / robot.turn_lateral_m_s2(f, 1.0, 180.0, fast)).sqrt();
+    let speed_at_margin = (margin / robot.turn_lateral_m_s2(f, 1.0, 180.0, true)).sqrt();
     let a = f.fast_accel as f64 * robot.step_m();
     let wheel = robot.wheel_radius_mm / 1000.0;
     let torque = robot.mass_kg * a / 2.0 * wheel + robot.motor.rotor_inertia_kg_m2 * a / wheel;
@@ -904,8 +905,8 @@ pub fn profile_limits(robot: &Robot, name: &str, f: &FirmwareParams) -> ProfileL
         name: name.to_string(),
         margin_m_s2: margin,
         fast_accel_m_s2: a,
-        search_turn_m_s2: lateral(f.search_turn_speed, f.search_clothoid_turns),
-        fast_turn_m_s2: lateral(f.fast_turn_speed, fast),
+        search_turn_m_s2: lateral(f.search_turn_speed, false),
+        fast_turn_m_s2: lateral(f.fast_turn_speed, true),
         turn_speed_at_margin: speed_at_margin,
         accel_torque_mn_m: torque * 1000.0,
         sprint_pull_out_mn_m: motor.pull_out(f.fast_sprint_speed as f64) * 1000.0,
