@@ -34,6 +34,16 @@ use sensing::Pending;
 /// decides, so that the next move is queued before the edge.
 const LOOKAHEAD: u32 = 8;
 
+/// Time, ns per cell of the maze, a search's decision is given before the
+/// edge at least: its floods grow with the maze, and on a 32 × 32 maze a
+/// decision took up to 12.1 ms, where at 650 steps/s the eight steps of
+/// [`LOOKAHEAD`] are 12.3 ms (a motor ran dry on `japan2024hef`); 15 µs a
+/// cell gives it 15.4 ms, and a 16 × 16 maze's 3.8 ms leaves the eight
+/// steps. Each step more is one the vote loses: with 20 ms on every maze
+/// (13 steps at 650 steps/s) the 42-maze sample at 20 % dropouts was
+/// clean in 150 of 164 runs against 159.
+const DECISION_NS_PER_CELL: u64 = 15_000;
+
 /// Where the mouse is in its run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum RunState {
@@ -113,6 +123,9 @@ pub struct Firmware<'t> {
     /// Whether the sensors see the cell the mouse is about to enter (or
     /// the one it stands in): the vote counts from when they began to.
     voting: bool,
+    /// The same for the front sensor, which after a search clothoid sees
+    /// the next cell's front wall before the side sensors see its sides.
+    front_voting: bool,
     /// The start key was pressed: the vote at rest is being taken.
     starting: bool,
     /// Left-motor steps issued since power-up (the odometer that times a
@@ -261,6 +274,7 @@ impl<'t> Firmware<'t> {
             seen: [0; 3],
             samples: [0; 3],
             voting: true,
+            front_voting: true,
             starting: false,
             odometer: 0,
             front_fixed: false,
@@ -366,6 +380,7 @@ impl<'t> Firmware<'t> {
         // is not the start cell.
         self.samples = [0; 3];
         self.voting = true;
+        self.front_voting = true;
         self.starting = true;
     }
 

@@ -4,7 +4,7 @@
 use super::RunState;
 use super::moves::Place;
 use super::sensing::Episode;
-use super::{Firmware, LOOKAHEAD};
+use super::{DECISION_NS_PER_CELL, Firmware, LOOKAHEAD};
 use crate::board::Board;
 use crate::brain::Outcome;
 use crate::motion::accel::AccelTable;
@@ -26,6 +26,7 @@ impl<'t> Firmware<'t> {
             self.since_correction = self.since_correction.saturating_add(1);
         }
         let remaining = self.drives[m].remaining();
+        let lookahead = self.lookahead();
         if let Some(seg) = &mut self.current[m] {
             // The wheel with the longer leg times the decision.
             let reference = if seg.legs[0].steps >= seg.legs[1].steps {
@@ -33,7 +34,7 @@ impl<'t> Firmware<'t> {
             } else {
                 1
             };
-            if seg.decide && m == reference && remaining <= LOOKAHEAD {
+            if seg.decide && m == reference && remaining <= lookahead {
                 seg.decide = false;
                 self.decide_now = true;
             }
@@ -44,6 +45,19 @@ impl<'t> Firmware<'t> {
         } else {
             hw.arm(motor, next);
         }
+    }
+
+    /// Steps before a cell edge at which a straight's decision is taken:
+    /// [`LOOKAHEAD`], and in the search at least the maze's
+    /// [`DECISION_NS_PER_CELL`] at its straights' speed.
+    fn lookahead(&self) -> u32 {
+        if self.fast_table {
+            return LOOKAHEAD;
+        }
+        let maze = self.brain.maze();
+        let ns = (maze.width() * maze.height()) as u64 * DECISION_NS_PER_CELL;
+        let steps = (self.cfg.search_speed as u64 * ns).div_ceil(1_000_000_000);
+        LOOKAHEAD.max(steps as u32)
     }
 
     /// Stops both motors and forgets the motion queued.

@@ -10,6 +10,11 @@ use crate::motion::arc::{TurnLegs, quarter_circle};
 use crate::motion::motor::{Leg, Profile};
 use crate::motion::queue::{Segment, Straight};
 
+/// Steps of a stop's approach kept in hand for the front wall's near
+/// level to be read and confirmed (its 0.8 ms latency and three periods
+/// of 1.2 ms, 3 steps at 700 steps/s) before the stop's brake begins.
+const STOP_MARGIN: u32 = 8;
+
 /// How a move's last straight ends.
 #[derive(Clone, Copy, PartialEq, Eq)]
 pub(super) enum End {
@@ -188,7 +193,17 @@ impl Firmware<'_> {
             } else {
                 Straight::ToEdge
             };
-            let top = self.straight_top(straight_um, entry, last);
+            // A search clothoid's straight out of its cell keeps the
+            // turn's speed: the next cell may turn again (a staircase),
+            // and sped up between the arcs and braked again on the next
+            // lead-in, the mouse came out of staircases 3-4° off at
+            // 650 steps/s.
+            let keep = end == End::Cruise && entry > 0 && mv.cells == 1 && self.clothoid_turns();
+            let (top, last) = if keep {
+                (entry, entry)
+            } else {
+                (self.straight_top(straight_um, entry, last), last)
+            };
             self.queue_straight(straight_um, top, last, kind);
         }
         self.place = if end == End::Stop {
@@ -212,9 +227,17 @@ impl Firmware<'_> {
         });
     }
 
-    /// Half a cell on to the centre, to rest, aligned on a front wall.
+    /// Half a cell on to the centre, to rest, aligned on a front wall: no
+    /// faster than the stop can still brake from in what the wall's near
+    /// level leaves once it is confirmed. Faster, the fix cut the brake
+    /// short: at 600 steps/s searches left their stops still moving,
+    /// pivoted from there and came out of dead ends 6° off.
     pub(super) fn queue_stop(&mut self) {
         let (top, _) = self.cruise();
+        let brake = self
+            .steps(self.cfg.align_um as u64)
+            .saturating_sub(STOP_MARGIN);
+        let top = top.min(brake.min(u16::MAX as u32) as u16);
         self.queue_straight(self.cfg.cell_mm as u64 * 500, top, 0, Straight::Stop);
         self.place = Place::Centre;
     }

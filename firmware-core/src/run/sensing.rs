@@ -70,6 +70,14 @@ const DIAGONAL_STUCK_STEPS: u32 = 344;
 /// [`Episode`] turns back at most that much.
 const OWED_MOST: i32 = 8;
 
+/// Steps before a search clothoid's end (of the wheel with more left)
+/// from which the front sensor's readings count in the next decision's
+/// vote: 25 steps, 20 mm, over which the heading comes within about 7°
+/// of the new one. The arc's 23 mm lead-out alone left the vote about 13
+/// readings, and at 20 % dropouts a front wall was read open in one of
+/// them (4 of 13 seen, `AAMC22Maze`).
+const ARC_FRONT: u32 = 25;
+
 /// Wall readings (at most 32) whose vote gives the walls at a decision:
 /// those since the side sensors passed the post into the cell about to be
 /// entered (at 200 steps/s about 80 readings, at 0.5 m/s 27), else the
@@ -168,13 +176,20 @@ impl Firmware<'_> {
         self.fired_before = fired;
         self.previous = core::mem::replace(&mut self.levels, levels);
         let voting = self.sees_next_cell();
+        let front_voting = voting || self.front_sees_next_cell();
         if voting && !self.voting {
-            self.samples = [0; 3];
+            self.samples[0] = 0;
+            self.samples[2] = 0;
+        }
+        if front_voting && !self.front_voting {
+            self.samples[1] = 0;
         }
         self.voting = voting;
+        self.front_voting = front_voting;
         // The wall levels: the side receivers' far one, the front's wall one.
         for (k, i) in [(0, 0), (1, 2), (2, 4)] {
-            if voting && fired[i] & 1 != 0 {
+            let on = if k == 1 { front_voting } else { voting };
+            if on && fired[i] & 1 != 0 {
                 self.seen[k] = self.seen[k] << 1 | (levels[i] & 1) as u32;
                 self.samples[k] = self.samples[k].saturating_add(1).min(VOTE);
             }
@@ -219,11 +234,7 @@ impl Firmware<'_> {
     /// rest, or on a straight whose end (the cell edge) is nearer than the
     /// post the side sensors pass into that cell at.
     fn sees_next_cell(&self) -> bool {
-        let m = if self.drives[0].remaining() >= self.drives[1].remaining() {
-            0
-        } else {
-            1
-        };
+        let m = self.longer_leg();
         match &self.current[m] {
             None => true,
             Some(seg) if seg.straight.is_some() => {
@@ -231,6 +242,27 @@ impl Firmware<'_> {
                     <= self.cfg.edge_at_wall_end_um as u64 * 1000
             }
             Some(_) => false,
+        }
+    }
+
+    /// Whether the front sensor sees the front wall of the cell a search
+    /// clothoid turns into: over the arc's last steps, where the heading
+    /// is near the new one (the side sensors still look across the turn).
+    fn front_sees_next_cell(&self) -> bool {
+        if self.fast_table || !self.cfg.search_clothoid_turns {
+            return false;
+        }
+        let m = self.longer_leg();
+        self.current[m].is_some_and(|s| s.straight.is_none() && s.legs[m].profile.on_turn_table())
+            && self.drives[m].remaining() <= ARC_FRONT
+    }
+
+    /// The motor with more of its leg left.
+    fn longer_leg(&self) -> usize {
+        if self.drives[0].remaining() >= self.drives[1].remaining() {
+            0
+        } else {
+            1
         }
     }
 

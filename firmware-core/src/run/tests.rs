@@ -627,7 +627,13 @@ fn the_search_slows_from_its_straights_speed_to_its_turns_speed_on_the_lead_in()
 /// dead end (0, 1) ends (the pivot begins): the front receiver reports its
 /// near level from step `near_from` on.
 fn dead_end_stop(near_from: i64) -> i64 {
-    let tables = Tables::new(&THESIS);
+    dead_end_stop_of(THESIS, near_from).0
+}
+
+/// [`dead_end_stop`] with the constants `cfg`, and whether the pivot
+/// starts from rest (the stop ended on the table's first step).
+fn dead_end_stop_of(cfg: Config, near_from: i64) -> (i64, bool) {
+    let tables = Tables::new(&cfg);
     let seen = |step: i64| {
         let mut c = codes(Walls {
             left: true,
@@ -640,9 +646,92 @@ fn dead_end_stop(near_from: i64) -> i64 {
         c
     };
     let pivot = |fw: &Firmware| fw.current[0].is_some_and(|s| s.straight.is_none());
-    let (fw, hw) = drive_seeing(&tables, seen, |fw, hw| pivot(fw) || hw.steps[0] > 600);
+    let (fw, hw) = drive(
+        corridor_firmware_of(cfg, &tables),
+        |_| {},
+        seen,
+        |fw, hw| pivot(fw) || hw.steps[0] > 600,
+    );
     assert!(pivot(&fw), "no pivot");
-    hw.steps[0]
+    let from_rest = fw.drives[0].counts_now(&tables.search) == tables.search.count(0);
+    (hw.steps[0], from_rest)
+}
+
+/// The `sprint` profile's search: straights at 700 steps/s, clothoids at
+/// 450 on arcs with 40 mm straights beside them.
+const FAST_SEARCH: Config = Config {
+    search_accel: 4370,
+    search_speed: 700,
+    search_turn_speed: 450,
+    turn_straight_um: 40_000,
+    search_clothoid_turns: true,
+    ..THESIS
+};
+
+#[test]
+fn a_search_stop_from_speed_slows_first_and_comes_to_rest_where_the_near_level_puts_it() {
+    // From 700 steps/s the brake takes 56 steps, more than the 39.5 the
+    // near level leaves; 10 mm early it left 26. The stop slows to what
+    // the near level leaves first, so that the pivot starts from rest.
+    let (on_time, rest) = dead_end_stop_of(FAST_SEARCH, 190);
+    assert!((228..=231).contains(&on_time), "stopped at {on_time}");
+    assert!(rest, "the stop on time ended moving");
+    let (early, rest) = dead_end_stop_of(FAST_SEARCH, 177);
+    assert!(
+        (on_time - 15..=on_time - 11).contains(&early),
+        "stopped at {early}"
+    );
+    assert!(rest, "the stop 10 mm early ended moving");
+}
+
+/// Drives [`FAST_SEARCH`] through its first turn, a right clothoid into
+/// (0, 1), until `done` holds once the arc has begun.
+fn through_the_first_clothoid<'t>(
+    tables: &'t Tables,
+    done: impl Fn(&Firmware) -> bool,
+) -> Firmware<'t> {
+    let walls = |step| codes(turn_walls(65, i64::MAX)(step));
+    let arc_seen = core::cell::Cell::new(false);
+    let (fw, _) = drive(
+        corridor_firmware_of(FAST_SEARCH, tables),
+        |_| {},
+        walls,
+        |fw, hw| {
+            arc_seen.set(arc_seen.get() || fw.current[0].is_some_and(|s| s.straight.is_none()));
+            (arc_seen.get() && done(fw)) || hw.steps[0] > 800
+        },
+    );
+    assert!(arc_seen.get(), "no arc");
+    fw
+}
+
+#[test]
+fn a_search_clothoids_straight_out_of_its_cell_keeps_the_turns_speed() {
+    let tables = Tables::new(&FAST_SEARCH);
+    let out = |fw: &Firmware| fw.current[0].is_some_and(|s| s.is(Straight::ToEdge));
+    let fw = through_the_first_clothoid(&tables, out);
+    let turn = tables.search.index_for(FAST_SEARCH.timer_hz, 450);
+    assert!(out(&fw), "no straight out of the arc");
+    assert_eq!(
+        fw.current[0].unwrap().legs[0].profile,
+        Profile::Ramp {
+            top: turn,
+            end: turn
+        }
+    );
+}
+
+#[test]
+fn after_a_search_clothoid_the_front_wall_is_voted_from_the_arcs_end_on() {
+    // As the straight out begins, the front's vote already holds the
+    // readings of the arc's last 25 steps; the side receivers', which
+    // look across the turn there, start with the straight.
+    let tables = Tables::new(&FAST_SEARCH);
+    let fw = through_the_first_clothoid(&tables, |fw| {
+        fw.current[0].is_some_and(|s| s.is(Straight::ToEdge))
+    });
+    assert!(fw.samples[1] >= 16, "front readings {}", fw.samples[1]);
+    assert!(fw.samples[0] <= 4, "side readings {}", fw.samples[0]);
 }
 
 #[test]
