@@ -103,6 +103,32 @@ fn the_sprint_profile_sprints_its_straights_cleanly_inside_the_grip_margin() {
 }
 
 #[test]
+fn the_sprint_search_profile_searches_faster_in_clothoids_and_stays_clean() {
+    // `scenes/sprint-search.ron`: the default scene's maze and fast runs,
+    // the search in clothoids at 420 steps/s on 50 mm arcs and straights
+    // at 650. Against `sprint` (the thesis' turn at 300, straights at
+    // 400): the same 42 cells to the goal in much less time, the fast
+    // run on the plan, every turn clear of the walls, inside the margin.
+    let path = mousetwin_tests::repo_root().join("scenes/sprint-search.ron");
+    let quick = scene::load(&path).unwrap();
+    assert_eq!(quick.scene.profile, "sprint-search");
+    let (a, b) = (
+        twin::run(&scene::builtin()).unwrap(),
+        twin::run(&quick).unwrap(),
+    );
+    assert!(b.clean(), "{:?}", b.failure);
+    assert_eq!(b.fast_path_followed, Some(true));
+    let (sa, sb) = (&a.runs[0], &b.runs[0]);
+    assert_eq!((sa.kind, sb.kind), ("search", "search"));
+    assert_eq!(sb.cells, sa.cells);
+    let speed = |r: &twin::RunReport| r.cells as f64 * 0.18 / r.time_s;
+    assert!(speed(sb) > 0.4, "{} m/s", speed(sb));
+    assert!(speed(sa) < 0.3, "{} m/s", speed(sa));
+    assert!(b.peak_lateral_mu_g < quick.robot.grip_margin);
+    assert_eq!(b.mcu.stalls, 0);
+}
+
+#[test]
 fn the_same_scene_and_seed_give_the_same_run() {
     let mut loaded = scene::builtin();
     loaded.scene.time_limit_s = 8.0;

@@ -109,6 +109,11 @@ fn an_impossible_robot_value_is_named_with_what_was_expected() {
         ),
         ("dropout_guard: 0.05", "dropout_guard: 1.5", "dropout_guard"),
         (
+            "fast_turn_straight_mm: 25.0",
+            "fast_turn_straight_mm: 45.0",
+            "fast_turn_straight_mm",
+        ),
+        (
             "guarded_sprint_speed: 1400",
             "guarded_sprint_speed: 900",
             "guarded_sprint_speed",
