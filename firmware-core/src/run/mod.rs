@@ -34,7 +34,7 @@ use sensing::Pending;
 /// decides, so that the next move is queued before the edge.
 const LOOKAHEAD: u32 = 8;
 
-/// Time, ns per cell of the maze, a search's decision is given before the
+/// Time, µs per cell of the maze, a search's decision is given before the
 /// edge at least: its floods grow with the maze, and on a 32 × 32 maze a
 /// decision took up to 12.1 ms, where at 650 steps/s the eight steps of
 /// [`LOOKAHEAD`] are 12.3 ms (a motor ran dry on `japan2024hef`); 15 µs a
@@ -42,7 +42,7 @@ const LOOKAHEAD: u32 = 8;
 /// steps. Each step more is one the vote loses: with 20 ms on every maze
 /// (13 steps at 650 steps/s) the 42-maze sample at 20 % dropouts was
 /// clean in 150 of 164 runs against 159.
-const DECISION_NS_PER_CELL: u64 = 15_000;
+const DECISION_US_PER_CELL: u32 = 15;
 
 /// Where the mouse is in its run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -4,7 +4,7 @@
 use super::RunState;
 use super::moves::Place;
 use super::sensing::Episode;
-use super::{DECISION_NS_PER_CELL, Firmware, LOOKAHEAD};
+use super::{DECISION_US_PER_CELL, Firmware, LOOKAHEAD};
 use crate::board::Board;
 use crate::brain::Outcome;
 use crate::motion::accel::AccelTable;
@@ -25,19 +25,20 @@ impl<'t> Firmware<'t> {
         if motor == Motor::Left {
             self.since_correction = self.since_correction.saturating_add(1);
         }
-        let remaining = self.drives[m].remaining();
-        let lookahead = self.lookahead();
-        if let Some(seg) = &mut self.current[m] {
-            // The wheel with the longer leg times the decision.
+        // The wheel with the longer leg times the decision.
+        let times = self.current[m].is_some_and(|seg| {
             let reference = if seg.legs[0].steps >= seg.legs[1].steps {
                 0
             } else {
                 1
             };
-            if seg.decide && m == reference && remaining <= lookahead {
+            seg.decide && m == reference
+        });
+        if times && self.drives[m].remaining() <= self.lookahead() {
+            if let Some(seg) = &mut self.current[m] {
                 seg.decide = false;
-                self.decide_now = true;
             }
+            self.decide_now = true;
         }
         if tick.leg_done {
             self.current[m] = None;
@@ -49,15 +50,17 @@ impl<'t> Firmware<'t> {
 
     /// Steps before a cell edge at which a straight's decision is taken:
     /// [`LOOKAHEAD`], and in the search at least the maze's
-    /// [`DECISION_NS_PER_CELL`] at its straights' speed.
+    /// [`DECISION_US_PER_CELL`] at its straights' speed (computed only
+    /// where a decision is due: in the timer interrupt).
     fn lookahead(&self) -> u32 {
         if self.fast_table {
             return LOOKAHEAD;
         }
         let maze = self.brain.maze();
-        let ns = (maze.width() * maze.height()) as u64 * DECISION_NS_PER_CELL;
-        let steps = (self.cfg.search_speed as u64 * ns).div_ceil(1_000_000_000);
-        LOOKAHEAD.max(steps as u32)
+        let us = (maze.width() * maze.height()) as u32 * DECISION_US_PER_CELL;
+        // Under 2³² up to 4000 steps/s on 32 × 32: the M3's own division.
+        let steps = self.cfg.search_speed.saturating_mul(us).div_ceil(1_000_000);
+        LOOKAHEAD.max(steps)
     }
 
     /// Stops both motors and forgets the motion queued.
