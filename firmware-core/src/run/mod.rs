@@ -41,7 +41,8 @@ const LOOKAHEAD: u32 = 8;
 /// cell gives it 15.4 ms, and a 16 × 16 maze's 3.8 ms leaves the eight
 /// steps. Each step more is one the vote loses: with 20 ms on every maze
 /// (13 steps at 650 steps/s) the 42-maze sample at 20 % dropouts was
-/// clean in 150 of 164 runs against 159.
+/// clean in 150 of 164 runs, with 15 ms (ten steps) in 157, the build
+/// otherwise the same.
 const DECISION_US_PER_CELL: u32 = 15;
 
 /// Where the mouse is in its run.

@@ -197,8 +197,12 @@ impl Firmware<'_> {
             // turn's speed: the next cell may turn again (a staircase),
             // and sped up between the arcs and braked again on the next
             // lead-in, the mouse came out of staircases 3-4° off at
-            // 650 steps/s.
-            let keep = end == End::Cruise && entry > 0 && mv.cells == 1 && self.clothoid_turns();
+            // 650 steps/s. (`entry` is set by a continuous turn alone.)
+            let keep = !self.fast_table
+                && self.clothoid_turns()
+                && end == End::Cruise
+                && mv.cells == 1
+                && entry > 0;
             let (top, last) = if keep {
                 (entry, entry)
             } else {

@@ -73,14 +73,16 @@ const OWED_MOST: i32 = 8;
 /// Steps before a search clothoid's end (of the wheel with more left)
 /// from which the front sensor's readings count in the next decision's
 /// vote: 25 steps, 20 mm, over which the heading comes within about 7°
-/// of the new one. The arc's 23 mm lead-out alone left the vote about 13
+/// of the new one (worked out from the clothoid's yaw-rate ramp, not
+/// measured). The arc's 23 mm lead-out alone left the vote about 13
 /// readings, and at 20 % dropouts a front wall was read open in one of
 /// them (4 of 13 seen, `AAMC22Maze`).
 const ARC_FRONT: u32 = 25;
 
 /// Wall readings (at most 32) whose vote gives the walls at a decision:
 /// those since the side sensors passed the post into the cell about to be
-/// entered (at 200 steps/s about 80 readings, at 0.5 m/s 27), else the
+/// entered (at 200 steps/s about 80 readings, at 0.5 m/s 27; the front's
+/// after a search clothoid from the arc's last [`ARC_FRONT`] steps), else the
 /// last 32 at rest. A glint shorter than 3/8 of them, or dropouts of up
 /// to 5/8, do not change the map (see `read_walls`).
 pub(super) const VOTE: u8 = 32;

@@ -303,7 +303,7 @@ impl Robot {
             fast_turn_speed: f.fast_turn_speed,
             fast_stair_turn_speed: f.fast_stair_turn_speed,
             pivot_speed: f.pivot_speed,
-            turn_straight_um: (f.turn_straight_mm.clamp(0.0, 40.0) * 1000.0).round() as u16,
+            turn_straight_um: (f.turn_straight(false).clamp(0.0, 40.0) * 1000.0).round() as u16,
             fast_turn_straight_um: (f.turn_straight(true).clamp(0.0, 40.0) * 1000.0).round() as u16,
             turn_inset_um: (f.turn_inset_mm * 1000.0).round() as i32,
             turn_lag_um: (f.turn_lag_mm * 1000.0).round() as u32,
@@ -529,7 +529,7 @@ impl Robot {
             return Err(("track_mm", "a track narrower than a cell".into()));
         }
         for (name, v) in [
-            ("turn_straight_mm", f.turn_straight_mm),
+            ("turn_straight_mm", f.turn_straight(false)),
             ("fast_turn_straight_mm", f.turn_straight(true)),
         ] {
             if !(0.0..=40.0).contains(&v) || self.track_mm / 2.0 + v >= 90.0 {
