@@ -159,10 +159,8 @@ pub struct Firmware<'t> {
     steered: i8,
     /// The corrections to one side since the mouse left its line.
     episode: sensing::Episode,
-    /// Each diagonal (left, right): the odometer where it began reading
-    /// "close" without a break on this straight at speed, and whether it
-    /// has been found stuck (then it is not read again this competition).
-    diagonals: [(Option<u32>, bool); 2],
+    /// Each diagonal receiver (left, right), watched for being stuck.
+    diagonals: [sensing::Diagonal; 2],
     decide_now: bool,
     next_move: Option<Move>,
     /// Cells of the move queued last: the straight before the next turn.
@@ -294,7 +292,7 @@ impl<'t> Firmware<'t> {
             request: (0, 0),
             steered: 0,
             episode: sensing::Episode::default(),
-            diagonals: [(None, false); 2],
+            diagonals: [sensing::Diagonal::default(); 2],
             aligned: false,
             residual_nm: 0,
             facing_out: false,

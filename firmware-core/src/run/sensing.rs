@@ -65,6 +65,37 @@ pub(super) const STEER_MOST: i8 = 8;
 /// read close that long.
 const DIAGONAL_STUCK_STEPS: u32 = 344;
 
+/// Steady reads at speed in a row, among those where a side receiver
+/// reads its wall far, in which that side's diagonal reads "close": then
+/// the diagonal is found stuck. Far means the mouse is 8 mm or more off
+/// its line away from that wall, and close that it is 8 mm or more toward
+/// it (or turned 8° toward it): both at once take a heading of 18° toward
+/// the wall, which no straight at speed has. A healthy diagonal reads not
+/// close in such a read and clears the count.
+const DIAGONAL_AGAINST: u8 = 6;
+
+/// The largest share, ‰, of the walls' readings the side receivers may
+/// have missed ([`crate::Receivers`]) for a diagonal's reads against
+/// them to count ([`DIAGONAL_AGAINST`]): a receiver that drops out reads
+/// its wall far whenever its near level is lost twice in a row, and
+/// without this share counting, at 20 % dropouts healthy diagonals were
+/// found stuck in 56 of the 42-maze sample's 210 runs of the dropout
+/// sweep (none in the 415 classic mazes without faults).
+const AGAINST_MISSED_PERMILLE: u32 = 20;
+
+/// What the posture knows of one diagonal receiver's health.
+#[derive(Clone, Copy, Default)]
+pub(super) struct Diagonal {
+    /// The odometer where it began reading "close" without a break on
+    /// this straight at speed.
+    close_from: Option<u32>,
+    /// Reads in a row, of those with its side's wall far, it read close
+    /// ([`DIAGONAL_AGAINST`]).
+    against: u8,
+    /// Found stuck: it is not read again this competition.
+    stuck: bool,
+}
+
 /// Most posture corrections owed to a heading at once (5°): a measured
 /// heading beyond it is not one post line (see `measure_heading`), and an
 /// [`Episode`] turns back at most that much.
@@ -346,26 +377,27 @@ impl Firmware<'_> {
         if !stop && !self.both(|s| s.at_speed()) {
             // A run of "close" is counted on one straight at speed.
             for d in &mut self.diagonals {
-                d.0 = None;
+                d.close_from = None;
             }
             return;
         }
-        let steady = self.trust_diagonals(steady);
-        // Both runs read the receivers steady: a burst lost hides no
-        // level, where a near level lost would read "too far" and steer
-        // the mouse off its line (docs/faults.md, "Dropouts in the
-        // search"; in fast runs since session 16, docs/physics.md,
-        // "Clothoid fast runs").
-        let [l, dl, f, dr, r] = steady;
         // The diagonals see a front wall only once it is near (at the last
         // part of the cell that it closes). A stop reads the front's wall
         // level, not its edge level: there the diagonals are ignored once
         // the wall is within 200 mm.
+        let f = steady[2];
         let diagonals = if stop {
             f & FRONT_WALL == 0
         } else {
             f & self.front_edge().0 == 0
         };
+        let steady = self.trust_diagonals(steady, diagonals);
+        // Both runs read the receivers steady: a burst lost hides no
+        // level, where a near level lost would read "too far" and steer
+        // the mouse off its line (docs/faults.md, "Dropouts in the
+        // search"; in fast runs since session 16, docs/physics.md,
+        // "Clothoid fast runs").
+        let [l, dl, _, dr, r] = steady;
         // Too close to a wall, the side sensor sees it near as well: a
         // diagonal that says "close" alone is not believed (a stuck
         // receiver, a glint).
@@ -431,23 +463,39 @@ impl Firmware<'_> {
     }
 
     /// `steady` with a diagonal found stuck read as never close. A
-    /// diagonal that reads "close" in every steady read over
-    /// [`DIAGONAL_STUCK_STEPS`] of a search's straight is found stuck:
-    /// believed, a stuck one rode the mouse 8 mm off its line, its heading
-    /// swinging by up to 10°, and walls were read into the map that are
-    /// not there. Only the search looks: a fast run's posture is held to
-    /// [`STEER_MOST`], and on 9 of the 415 classic mazes a healthy diagonal
-    /// read close over a cell and a half of a fast run's straight.
-    fn trust_diagonals(&mut self, mut steady: [u8; SENSORS]) -> [u8; SENSORS] {
-        for (k, sensor) in [(0, 1), (1, 3)] {
-            let (since, stuck) = &mut self.diagonals[k];
-            if steady[sensor] & DIAG_CLOSE == 0 || self.fast_table {
-                *since = None;
+    /// diagonal is found stuck when it reads "close" in every steady read
+    /// over [`DIAGONAL_STUCK_STEPS`] of a search's straight, or when it
+    /// reads close against its side receiver ([`DIAGONAL_AGAINST`]; only
+    /// where no front wall is near, `front_clear`, as the diagonals see
+    /// it there): believed, a stuck one rode the mouse 8 mm off its line,
+    /// its heading swinging by up to 10°, and walls were read into the map
+    /// that are not there. The first test is the search's only: a fast
+    /// run's posture is held to [`STEER_MOST`], and on 9 of the 415
+    /// classic mazes a healthy diagonal read close over a cell and a half
+    /// of a fast run's straight. The second needs no long straight: in
+    /// the turns around the goal a stuck diagonal steered each short
+    /// straight until the heading was 7° off.
+    fn trust_diagonals(&mut self, mut steady: [u8; SENSORS], front_clear: bool) -> [u8; SENSORS] {
+        let (reads, missed) = self.wall_reads;
+        let sides_sure = missed as u32 * 1000 <= AGAINST_MISSED_PERMILLE * reads as u32;
+        for (k, sensor, side) in [(0, 1, 0), (1, 3, 4)] {
+            let d = &mut self.diagonals[k];
+            let close = steady[sensor] & DIAG_CLOSE != 0;
+            if !close || self.fast_table {
+                d.close_from = None;
             } else {
-                let from = *since.get_or_insert(self.odometer);
-                *stuck |= self.odometer.wrapping_sub(from) > DIAGONAL_STUCK_STEPS;
+                let from = *d.close_from.get_or_insert(self.odometer);
+                d.stuck |= self.odometer.wrapping_sub(from) > DIAGONAL_STUCK_STEPS;
             }
-            if *stuck {
+            if sides_sure && front_clear && steady[side] == SIDE_FAR {
+                d.against = if close {
+                    d.against.saturating_add(1)
+                } else {
+                    0
+                };
+                d.stuck |= d.against >= DIAGONAL_AGAINST;
+            }
+            if d.stuck {
                 steady[sensor] = 0;
             }
         }

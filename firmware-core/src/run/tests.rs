@@ -1158,6 +1158,45 @@ fn a_diagonal_that_reads_close_for_a_cell_and_a_half_is_no_longer_believed() {
 }
 
 #[test]
+fn a_diagonal_that_reads_close_while_its_side_reads_its_wall_far_is_no_longer_believed() {
+    // A left diagonal stuck on "close" from the start, in a corridor whose
+    // left wall reads far over the first 40 steps (the mouse 8 mm right
+    // of its line, which a close diagonal says it cannot be) and near
+    // after. Found stuck over those 40 steps, it does not steer the mouse
+    // right once the wall reads near; with the side receivers missing a
+    // fifth of their walls (so a far read may be a near level lost) it is
+    // believed until the cell and a half of straight.
+    let tables = Tables::new(&THESIS);
+    let steered = |missed: u16, step: i64| {
+        let seen = |s: i64| {
+            let mut c = codes(CORRIDOR);
+            if s < 40 {
+                c[0] = crate::board::SIDE_FAR;
+            }
+            c[1] |= crate::board::DIAG_CLOSE;
+            c
+        };
+        let fw = corridor_firmware(&tables);
+        let (_, hw) = drive(
+            fw,
+            |fw| fw.wall_reads = (2000, missed),
+            seen,
+            |_, hw| between_steps(hw) && hw.steps[0] >= step,
+        );
+        hw.steps[0] - hw.steps[1]
+    };
+    // Healthy side receivers: steered no more after the far stretch (its
+    // own corrections to the left, toward the wall read far, at most).
+    assert!(steered(0, 300) <= steered(0, 40), "{}", steered(0, 300));
+    // Dropping out: believed, steered right well past it.
+    assert!(
+        steered(400, 300) >= steered(400, 40) + 10,
+        "{}",
+        steered(400, 300)
+    );
+}
+
+#[test]
 fn the_fast_runs_are_guarded_once_the_side_receivers_miss_more_of_their_walls_than_the_profile_allows()
  {
     let cfg = Config {
