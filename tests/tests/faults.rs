@@ -125,7 +125,14 @@ fn false_walls_seen_for_a_moment_do_not_change_the_map() {
         },
         0,
     );
-    assert!(r.injected.glints > 60, "{:?}", r.injected);
+    // A glint every second, on average, over the whole competition.
+    let expected = r.maze_time_s / 1.0;
+    assert!(
+        r.injected.glints as f64 > 0.7 * expected,
+        "{:?} in {} s",
+        r.injected,
+        r.maze_time_s
+    );
     assert_clean(&r);
 }
 
@@ -188,20 +195,20 @@ fn a_diagonal_receiver_stuck_on_never_puts_the_mouse_into_a_wall() {
     // wall reads near, so the mouse rode 8 mm right of the centre line,
     // where the left wall reads far and pulls it back, its heading
     // swinging by up to 10°: in 3 of 12 seeds of the sensors' noise a wall
-    // went into the map that is not in the maze, and 3 ended stuck. Now
-    // the diagonal is found stuck after a cell and a half of the search's
-    // straight and read no more: the run is clean and the map right, on
-    // all 12 (docs/faults.md).
-    let reports = over_seeds(&with(stuck("U2", true, 20.0), 0), &[2013, 1, 2, 3]);
-    for r in &reports {
-        assert!(r.injected.stuck_samples > 0);
-        assert_clean(r);
+    // went into the map that is not in the maze, and 3 ended stuck. Found
+    // stuck after a cell and a half of the search's straight, it was
+    // still believed in the turns around the goal, 20 s in, where no
+    // straight is that long: three of these four searches ended stuck or
+    // lost. Now a diagonal that reads close while its side's wall reads
+    // far (the mouse cannot be both) is found stuck too: clean, the map
+    // right, on both diagonals (docs/faults.md).
+    for sensor in ["U2", "U4"] {
+        let reports = over_seeds(&with(stuck(sensor, true, 20.0), 0), &[2013, 1, 2, 3]);
+        for r in &reports {
+            assert!(r.injected.stuck_samples > 0);
+            assert_clean(r);
+        }
     }
-}
-
-/// `steps` pulses to `motor` dropped 20 s into the search.
-fn dropped(motor: &str, steps: u32) -> Faults {
-    dropped_at(20.0, motor, steps)
 }
 
 /// `steps` pulses to `motor` dropped `at_s` into the search.
@@ -226,7 +233,9 @@ fn steps_dropped_for_a_whole_cell_are_seen_by_the_twin_and_often_by_the_firmware
     // cleanly; when no wall was hit, the firmware stopped by itself (lost
     // or stuck); and in some it did.
     let mut noticed = 0;
-    for at_s in [10.0, 15.0, 30.0, 35.0, 40.0, 45.0] {
+    // (Moments of the default scene's search, which takes it to the goal
+    // by 18.7 s and home by 40.8 s.)
+    for at_s in [5.0, 10.0, 15.0, 22.0, 30.0, 35.0] {
         let r = run(dropped_at(at_s, "both", 229), 0);
         // (A run that ends first has fewer pulses left to drop.)
         assert!(
@@ -324,8 +333,9 @@ impl Recorder for Known {
 
 #[test]
 fn a_touch_puts_the_mouse_back_the_firmware_keeps_its_map_and_the_bonus_is_lost() {
-    // 40 steps dropped on the left wheel turn the mouse 25° into a wall.
-    let faults = dropped("left", 40);
+    // 40 steps dropped on the left wheel turn the mouse 25° into a wall,
+    // 16 s into the search to the goal.
+    let faults = dropped_at(16.0, "left", 40);
     let without = run(faults.clone(), 0);
     assert!(
         without
@@ -368,8 +378,8 @@ fn a_touch_puts_the_mouse_back_the_firmware_keeps_its_map_and_the_bonus_is_lost(
 
 #[test]
 fn touches_run_out_and_a_mouse_that_stays_lost_ends_at_rest() {
-    // 30 s in: one of the moments the firmware notices (see above).
-    let faults = dropped_at(30.0, "both", 229);
+    // 5 s in: one of the moments the firmware notices (see above).
+    let faults = dropped_at(5.0, "both", 229);
     // A cell off for a long time, the mouse wrote walls into the wrong
     // cells; the brain forgets only the last four at each touch, so it
     // finds itself lost again until the handler's touches are spent.
@@ -439,7 +449,7 @@ fn the_sprint_profile_guards_its_fast_run_when_its_side_receivers_drop_out() {
     // 20 % it misses a fifth of them and drives its fast run as the
     // `fast` profile does, sprinting no faster than 1400 steps/s.
     let healthy = scene::builtin();
-    assert_eq!(healthy.scene.profile, "sprint");
+    assert_eq!(healthy.scene.profile, "sprint-search");
     let mut dropping = healthy.clone();
     dropping.scene.faults.ir_dropout = 0.2;
     let logged = |loaded: &Loaded| {

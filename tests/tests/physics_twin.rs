@@ -73,12 +73,13 @@ fn the_default_scene_searches_and_makes_a_clean_fast_run_on_the_plan() {
 
 #[test]
 fn the_sprint_profile_sprints_its_straights_cleanly_inside_the_grip_margin() {
-    // The default scene's `sprint` profile (corrections on the ramp,
-    // sprints to 1950 steps/s) against the `fast` profile (corrections
-    // only while cruising): the same search, a fast run on the same plan,
-    // clean and faster, its straights nearer their envelope, its
-    // accelerations inside the margin.
-    let sprint = scene::builtin();
+    // The `sprint` profile (corrections on the ramp, sprints to 1950
+    // steps/s; the default `sprint-search` has its fast runs) against the
+    // `fast` profile (corrections only while cruising): the same search,
+    // a fast run on the same plan, clean and faster, its straights nearer
+    // their envelope, its accelerations inside the margin.
+    let path = mousetwin_tests::repo_root().join("scenes/sprint.ron");
+    let sprint = scene::load(&path).unwrap();
     assert_eq!(sprint.scene.profile, "sprint");
     let mut fast = sprint.clone();
     fast.scene.profile = "fast".into();
@@ -104,16 +105,17 @@ fn the_sprint_profile_sprints_its_straights_cleanly_inside_the_grip_margin() {
 
 #[test]
 fn the_sprint_search_profile_searches_faster_in_clothoids_and_stays_clean() {
-    // `scenes/sprint-search.ron`: the default scene's maze and fast runs,
-    // the search in clothoids at 420 steps/s on 50 mm arcs and straights
-    // at 650. Against `sprint` (the thesis' turn at 300, straights at
-    // 400): the same 42 cells to the goal in much less time, the fast
-    // run on the plan, every turn clear of the walls, inside the margin.
-    let path = mousetwin_tests::repo_root().join("scenes/sprint-search.ron");
-    let quick = scene::load(&path).unwrap();
+    // The default scene's `sprint-search` profile: the search in
+    // clothoids at 420 steps/s on 50 mm arcs and straights at 650.
+    // Against `scenes/sprint.ron` (the same fast runs; the thesis' turn
+    // at 300, straights at 400): the same 42 cells to the goal in much
+    // less time, the fast run on the plan, every turn clear of the walls,
+    // inside the margin.
+    let quick = scene::builtin();
     assert_eq!(quick.scene.profile, "sprint-search");
+    let path = mousetwin_tests::repo_root().join("scenes/sprint.ron");
     let (a, b) = (
-        twin::run(&scene::builtin()).unwrap(),
+        twin::run(&scene::load(&path).unwrap()).unwrap(),
         twin::run(&quick).unwrap(),
     );
     assert!(b.clean(), "{:?}", b.failure);
@@ -262,13 +264,16 @@ fn a_half_size_search_decides_in_time_at_the_default_profiles_speed() {
     // advanced all 32 rows, the decisions of the optimal search's late
     // phase took 20 ms, the motors ran dry, stopped dead, and the mouse
     // pressed on a wall 738 s in. Now the floods advance only the rows
-    // their frontiers touch (docs/physics.md, "MCU time").
+    // their frontiers touch (docs/physics.md, "MCU time"). At the default
+    // profile's 650 steps/s eight steps are 12.3 ms, and a decision here
+    // took 12.1 ms: the search decides 15 µs a cell of the maze before
+    // the edge (15.4 ms on 32 × 32).
     let Some(dir) = mousetwin_tests::shared_mazes("halfsize") else {
         return;
     };
     let mut loaded = scene::builtin();
     loaded.maze = mazefile::read(&dir.join("japan2024hef.txt")).unwrap();
-    assert_eq!(loaded.scene.profile, "sprint");
+    assert_eq!(loaded.scene.profile, "sprint-search");
     let r = twin::run(&loaded).unwrap();
     assert_eq!(r.mcu.stalls, 0, "{:?}", r.mcu);
     assert!(
