@@ -441,8 +441,9 @@ fn one_burst_in_five_lost_on_a_corridor_without_posts_leaves_the_search_clean() 
 }
 
 #[test]
-fn the_sprint_profile_guards_its_fast_run_when_its_side_receivers_drop_out() {
-    // The default scene's sprint profile: its fast runs correct on the ramp and sprint to
+fn the_sprint_fast_runs_are_guarded_when_the_side_receivers_drop_out() {
+    // The default scene's `sprint-search` profile has the `sprint`
+    // profile's fast runs: they correct on the ramp and sprint to
     // 1950 steps/s; at 20 % dropouts its posture misses what it needs at
     // that speed. Its firmware counts the side receivers' readings of the
     // walls its search found: healthy, it misses none and sprints; at
