@@ -110,23 +110,24 @@ fn one_burst_in_ten_lost_leaves_the_run_clean() {
 
 #[test]
 fn false_walls_seen_for_a_moment_do_not_change_the_map() {
-    // 20 ms is 8 wall reads: under 3/8 of the vote's readings on the 20 mm
-    // from a turn's end to its decision at the search's 400 steps/s (most
-    // often 29, 3/8 of them 11; at the fewest seen, 21, about 3/8)
-    // (at 30 ms, beyond 3/8 even of a full 32, this run ends stuck at
-    // 64 s, at rest; docs/faults.md).
+    // 20 ms is 8 wall reads: under 3/8 of the vote's readings after a
+    // turn (measured on `sprint`'s search at 400 steps/s: most often 29,
+    // 3/8 of them 11; at the fewest seen, 21, about 3/8; at 30 ms, beyond
+    // 3/8 even of a full 32, that run ended stuck at 64 s, at rest;
+    // docs/faults.md). The default's faster search is clean with them too.
+    let every_s = 1.0;
     let r = run(
         Faults {
             glints: Some(Glints {
-                every_s: 1.0,
+                every_s,
                 for_ms: 20.0,
             }),
             ..Faults::default()
         },
         0,
     );
-    // A glint every second, on average, over the whole competition.
-    let expected = r.maze_time_s / 1.0;
+    // The glints came at their rate over the whole competition.
+    let expected = r.maze_time_s / every_s;
     assert!(
         r.injected.glints as f64 > 0.7 * expected,
         "{:?} in {} s",
