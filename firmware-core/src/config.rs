@@ -264,8 +264,8 @@ mod tests {
 
     #[test]
     fn the_search_and_the_fast_runs_turn_on_arcs_of_their_own_straights() {
-        // The `sprint` profile: the search's arcs with 40 mm straights
-        // (50 mm radius), the fast runs' with 25 mm (65 mm).
+        // The `sprint-search` profile: the search's arcs with 40 mm
+        // straights (50 mm radius), the fast runs' with 25 mm (65 mm).
         let cfg = Config {
             turn_straight_um: 40_000,
             fast_turn_straight_um: 25_000,

@@ -63,12 +63,11 @@ impl Firmware<'_> {
     /// walls the search found than the profile allows
     /// ([`crate::Config::dropout_guard_permille`]).
     pub(super) fn guard_against_dropouts(&mut self) {
-        let (reads, missed) = self.wall_reads;
-        let guard = self.cfg.dropout_guard_permille as u64;
-        if guard == 0 || self.guarded || reads < crate::Config::GUARD_READS {
+        let guard = self.cfg.dropout_guard_permille as u32;
+        if guard == 0 || self.guarded || self.wall_reads.0 < crate::Config::GUARD_READS {
             return;
         }
-        if missed as u64 * 1000 > guard * reads as u64 {
+        if self.missed_more_than(guard) {
             self.guarded = true;
             self.cfg.fast_ramp_corrections = false;
             self.cfg.posture_gap_us = 0;

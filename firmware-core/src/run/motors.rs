@@ -50,8 +50,9 @@ impl<'t> Firmware<'t> {
 
     /// Steps before a cell edge at which a straight's decision is taken:
     /// [`LOOKAHEAD`], and in the search at least the maze's
-    /// [`DECISION_US_PER_CELL`] at its straights' speed (computed only
-    /// where a decision is due: in the timer interrupt).
+    /// [`DECISION_US_PER_CELL`] at its straights' speed. Worked out at each
+    /// step of a leg whose decision is still to come (two multiplications
+    /// and the M3's hardware division), as the RAM has no room to keep it.
     fn lookahead(&self) -> u32 {
         if self.fast_table {
             return LOOKAHEAD;

@@ -70,8 +70,9 @@ const DIAGONAL_STUCK_STEPS: u32 = 344;
 /// the diagonal is found stuck. Far means the mouse is 8 mm or more off
 /// its line away from that wall, and close that it is 8 mm or more toward
 /// it (or turned 8° toward it): both at once take a heading of 18° toward
-/// the wall, which no straight at speed has. A healthy diagonal reads not
-/// close in such a read and clears the count.
+/// the wall (worked out from the beams' geometry, not measured), which no
+/// straight at speed has. A healthy diagonal reads not close in such a
+/// read and clears the count.
 const DIAGONAL_AGAINST: u8 = 6;
 
 /// The largest share, ‰, of the walls' readings the side receivers may
@@ -324,6 +325,14 @@ impl Firmware<'_> {
         (self.seen[i] & window).count_ones()
     }
 
+    /// Whether the side receivers missed more than `permille` ‰ of their
+    /// readings of the walls the search found.
+    pub(super) fn missed_more_than(&self, permille: u32) -> bool {
+        let (reads, missed) = self.wall_reads;
+        // Both under 2¹⁶: no overflow.
+        missed as u32 * 1000 > permille * reads as u32
+    }
+
     /// Counts the side receivers' wall readings of the walls the vote
     /// found in `walls`, and those that missed them.
     pub(super) fn count_misses(&mut self, walls: Walls) {
@@ -476,8 +485,7 @@ impl Firmware<'_> {
     /// the turns around the goal a stuck diagonal steered each short
     /// straight until the heading was 7° off.
     fn trust_diagonals(&mut self, mut steady: [u8; SENSORS], front_clear: bool) -> [u8; SENSORS] {
-        let (reads, missed) = self.wall_reads;
-        let sides_sure = missed as u32 * 1000 <= AGAINST_MISSED_PERMILLE * reads as u32;
+        let sides_sure = !self.missed_more_than(AGAINST_MISSED_PERMILLE);
         for (k, sensor, side) in [(0, 1, 0), (1, 3, 4)] {
             let d = &mut self.diagonals[k];
             let close = steady[sensor] & DIAG_CLOSE != 0;

@@ -657,7 +657,8 @@ fn dead_end_stop_of(cfg: Config, near_from: i64) -> (i64, bool) {
     (hw.steps[0], from_rest)
 }
 
-/// The `sprint` profile's search: straights at 700 steps/s, clothoids at
+/// A search in clothoids as session 24 tried it on the way to
+/// `sprint-search`'s 650 / 420: straights at 700 steps/s, clothoids at
 /// 450 on arcs with 40 mm straights beside them.
 const FAST_SEARCH: Config = Config {
     search_accel: 4370,

@@ -289,6 +289,8 @@ impl Robot {
         // The side sensors (U1, U5) look square across: a post's faces are
         // half a wall either side of the cell edge.
         let side_ahead = self.ir.sensors[0].at_mm.0;
+        // Checked to 0–40 mm (`check_profile`); µm in a u16.
+        let straight_um = |fast| (f.turn_straight(fast).clamp(0.0, 40.0) * 1000.0).round() as u16;
         firmware_core::Config {
             timer_hz: self.timer_hz,
             step_nm: (self.step_m() * 1e9).round() as u32,
@@ -303,8 +305,8 @@ impl Robot {
             fast_turn_speed: f.fast_turn_speed,
             fast_stair_turn_speed: f.fast_stair_turn_speed,
             pivot_speed: f.pivot_speed,
-            turn_straight_um: (f.turn_straight(false).clamp(0.0, 40.0) * 1000.0).round() as u16,
-            fast_turn_straight_um: (f.turn_straight(true).clamp(0.0, 40.0) * 1000.0).round() as u16,
+            turn_straight_um: straight_um(false),
+            fast_turn_straight_um: straight_um(true),
             turn_inset_um: (f.turn_inset_mm * 1000.0).round() as i32,
             turn_lag_um: (f.turn_lag_mm * 1000.0).round() as u32,
             fast_turn_inset_um: (f.fast_turn_inset_mm * 1000.0).round() as i32,
