@@ -165,8 +165,10 @@ impl Config {
     /// for a turn at `speed` steps/s: each wheel changes speed by
     /// Δ = v·b/R (b half the track, R the turn's radius) over the body's
     /// whole yaw period (twice [`Config::yaw_half_period_us`]), so that the
-    /// yaw rate's ramp leaves no ringing behind it (a ramp as long as the
-    /// mode's period excites none). Without a yaw period, over 0.1 s. A
+    /// yaw rate's ramp leaves little ringing behind it: none on an undamped
+    /// mode, and on the twin's (damping ratio 0.16) an overshoot of 8 %
+    /// (`mousetwin validate`'s turn check). Without a yaw period, over
+    /// 0.1 s. A
     /// fast run's turn if `fast`, else the search's.
     pub const fn turn_accel(&self, speed: u32, fast: bool) -> u32 {
         let radius = self.turn_radius(fast);

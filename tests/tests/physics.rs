@@ -258,3 +258,57 @@ fn validate_states_each_profiles_use_of_the_grip_margin_and_the_motor() {
     let centre = 200.0 * step * 0.065 / 0.101;
     assert!((l.fast_turn_m_s2 - centre * centre / 0.065).abs() < 1e-9);
 }
+
+#[test]
+fn a_ramp_on_an_undamped_yaw_mode_overshoots_as_the_closed_form_says() {
+    // Undamped, a ramp of length T leaves the rate swinging about its
+    // final value by |sin(ωT/2)| / (ωT/2); the judge's mean of ten 1 ms
+    // samples keeps about sin(ω·4.5 ms)/(ω·4.5 ms) of it. None for T one
+    // period.
+    let half = 0.0462;
+    let w = std::f64::consts::PI / half;
+    let window = (w * 0.0045).sin() / (w * 0.0045);
+    for periods in [1.0, 1.5, 2.0, 2.5] {
+        let ramp = 2.0 * half * periods;
+        let x = w * ramp / 2.0;
+        let closed = 1.0 + (x.sin() / x).abs() * window;
+        let model = physics_checks::ramp_overshoot(0.0, half, ramp);
+        assert!(
+            (model - closed).abs() < 0.003,
+            "{periods} periods: {model} against {closed}"
+        );
+    }
+    // Damped, no ramp of one period cancels the swing it starts.
+    assert!(physics_checks::ramp_overshoot(0.158, half, 2.0 * half) > 1.05);
+}
+
+#[test]
+fn a_clothoid_peaks_where_v2_over_r_and_its_ramps_overshoot_on_the_yaw_mode_put_it() {
+    // The search's clothoid of `sprint-search` (50 mm) at its own speed and
+    // faster, and the fast runs' (65 mm): the twin's peak is within 3 % of
+    // first principles', and 6 % or more above v²/R (the ramp over one
+    // yaw period does not cancel a damped mode's swing).
+    let r = robot();
+    use physics_checks::TurnOf;
+    let p = &r.profiles["sprint-search"];
+    for (speed, turn) in [
+        (p.search_turn_speed, TurnOf::Search),
+        (500, TurnOf::Search),
+        (p.fast_turn_speed, TurnOf::FastRun),
+    ] {
+        let profile = FirmwareParams {
+            search_turn_speed: speed,
+            ..p.clone()
+        };
+        let a = physics_checks::arc_offset(&r, &profile, turn);
+        let predicted = a.predicted_mu_g.expect("a clothoid");
+        assert!(
+            (a.peak_lateral_mu_g / predicted - 1.0).abs() < 0.03,
+            "{speed}: {a:?}"
+        );
+        assert!(
+            a.peak_lateral_mu_g > 1.06 * a.nominal_mu_g,
+            "{speed}: {a:?}"
+        );
+    }
+}

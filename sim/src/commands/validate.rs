@@ -103,13 +103,21 @@ fn print_checks(robot: &Robot, v: &Validation, failures: &[String]) {
             ),
         };
         println!(
-            "turn calibration, {name} profile: a {what} {} ends {:.1} mm outside and {:.1} mm behind its kinematic end, {:.2}° short, the heading swinging ±{:.2}° from 0.05 s after the arc, the tyres sliding {:.2} mm (robot file: {} {}, {} {})",
+            "turn calibration, {name} profile: a {what} {} ends {:.1} mm outside and {:.1} mm behind its kinematic end, {:.2}° short, the heading swinging ±{:.2}° from 0.05 s after the arc, the tyres sliding {:.2} mm, the lateral acceleration peaking at {:.3} μ·g{} (robot file: {} {}, {} {})",
             if clothoid { "clothoid" } else { "arc" },
             arc.outside_mm,
             arc.behind_mm,
             arc.under_deg,
             arc.swing_deg,
             arc.slid_mm,
+            arc.peak_lateral_mu_g,
+            match arc.predicted_mu_g {
+                Some(p) => format!(
+                    " (v²/R {:.3}; first principles, with the ramp's overshoot on the yaw mode, {p:.3})",
+                    arc.nominal_mu_g
+                ),
+                None => format!(" (v²/R {:.3})", arc.nominal_mu_g),
+            },
             inset.0,
             inset.1,
             lag.0,

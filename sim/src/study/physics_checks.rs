@@ -45,6 +45,12 @@ const HOLDS_BELOW_MU_G: f64 = 0.15;
 /// lie from the rigid-body formula.
 const FORMULA_MU_G: f64 = 0.05;
 
+/// How far a clothoid's measured lateral peak may be from first
+/// principles' (v²/R and its ramp's overshoot on the yaw mode): the
+/// firmware's held wheel speeds are whole timer counts and its ramps
+/// whole table steps.
+const TURN_PEAK_TOLERANCE: f64 = 0.05;
+
 /// The wheels' share of the weight at rest: the rest is on the skid on
 /// the side of the centre of mass, `x_c / x_skid` of it.
 pub fn rest_wheel_share(robot: &Robot) -> f64 {
@@ -442,6 +448,18 @@ pub struct ArcOffset {
     /// How far the tyres slid (both together) from the arc's start to the
     /// reading, mm.
     pub slid_mm: f64,
+    /// The largest lateral acceleration from the arc's start on, as the
+    /// judge takes it (a 10 ms mean), over μ·g.
+    pub peak_lateral_mu_g: f64,
+    /// The turn's v²/R at its centre speed and radius, over μ·g.
+    pub nominal_mu_g: f64,
+    /// A clothoid's lateral peak from first principles: v²/R times the
+    /// overshoot its yaw rate's ramp leaves on the yaw mode
+    /// ([`ramp_overshoot`] with [`yaw_mode`] at the turn's speed and the
+    /// ramp over the robot file's yaw period, as
+    /// `firmware_core::Config::turn_accel` times it). None for the thesis'
+    /// turn, whose inner wheel slides (docs/physics.md, "Clothoid turns").
+    pub predicted_mu_g: Option<f64>,
 }
 
 /// Which run's turn an arc check drives.
@@ -567,10 +585,17 @@ pub fn arc_offset(robot: &Robot, profile: &FirmwareParams, turn: TurnOf) -> ArcO
     // stays `th`.
     let (mut low, mut high) = (f64::INFINITY, f64::NEG_INFINITY);
     let mut slid = 0.0;
+    let mut window = std::collections::VecDeque::new();
+    let mut peak: f64 = 0.0;
     while rig.t < end - 1e-9 {
         let sample = rig.step();
+        window.push_back(sample.lateral);
+        if window.len() > 10 {
+            window.pop_front();
+        }
         if rig.t > arc_start {
             slid += sample.slid[0] + sample.slid[1];
+            peak = peak.max((window.iter().sum::<f64>() / window.len() as f64).abs());
         }
         if rig.t >= end - 0.2 {
             let off = rig.mouse.world.pose().heading - th;
@@ -580,6 +605,8 @@ pub fn arc_offset(robot: &Robot, profile: &FirmwareParams, turn: TurnOf) -> ArcO
     let p = rig.mouse.world.pose();
     let (s, c) = th.sin_cos();
     let (dx, dy) = (p.x - x, p.y - y);
+    let mu_g = robot.tyre_mu * G;
+    let nominal = robot.turn_lateral_m_s2(profile, rate, 180.0, turn == TurnOf::FastRun) / mu_g;
     ArcOffset {
         // A right turn: outside is to the left of the exit heading.
         outside_mm: (-s * dx + c * dy) * 1000.0,
@@ -588,6 +615,13 @@ pub fn arc_offset(robot: &Robot, profile: &FirmwareParams, turn: TurnOf) -> ArcO
         under_deg: (p.heading - th).to_degrees(),
         swing_deg: ((high - low) / 2.0).to_degrees(),
         slid_mm: slid * 1000.0,
+        peak_lateral_mu_g: peak / mu_g,
+        nominal_mu_g: nominal,
+        predicted_mu_g: clothoid.then(|| {
+            let (half, zeta) = yaw_mode(robot, rate);
+            let ramp = 2.0 * cfg.yaw_half_period_us as f64 * 1e-6;
+            nominal * ramp_overshoot(zeta, half, ramp)
+        }),
     }
 }
 
@@ -675,6 +709,64 @@ fn falling_behind(
     headings
 }
 
+/// The body's yaw mode from first principles with the motors stepping at
+/// `steps_s`: its undamped half period (s) and damping ratio. Each wheel
+/// holds the body through its tyre and its rotor's field in series
+/// (stiffnesses `k_tyre` and `teeth·pull-out/r²`) at half the track from
+/// the centre; ζ = c / (2·√(K·I)) with the tyres' damping at that arm.
+fn yaw_mode(robot: &Robot, steps_s: f64) -> (f64, f64) {
+    let motor = MotorModel::new(&robot.motor);
+    let wheel = robot.wheel_radius_mm / 1000.0;
+    let k_motor = motor.teeth() * motor.pull_out(steps_s) / (wheel * wheel);
+    let k = 1.0 / (1.0 / robot.tyre_stiffness_n_m + 1.0 / k_motor);
+    let arm = robot.track_mm / 2000.0;
+    let stiffness = 2.0 * arm * arm * k;
+    let half = std::f64::consts::PI * (robot.yaw_inertia_kg_m2 / stiffness).sqrt();
+    let damping = 2.0 * arm * arm * robot.tyre_damping_n_s_m;
+    (
+        half,
+        damping / (2.0 * (stiffness * robot.yaw_inertia_kg_m2).sqrt()),
+    )
+}
+
+/// The largest yaw rate over its final value when the wheels' yaw rate
+/// ramps linearly from 0 to its final value over `ramp_s`, for a yaw
+/// mode of undamped half period `half_s` and damping ratio `zeta`: the
+/// body's yaw rate r follows the wheels' r_w through the tyres' spring
+/// and damper, r″ = ω²(r_w − r) + 2ζω(r_w′ − r′), ω = π / `half_s`; taken
+/// as the judge takes the lateral acceleration (v·r at a steady speed),
+/// the mean of 1 ms samples over 10 ms. Undamped, a ramp as long as the
+/// period leaves no ringing (1.0); damped, none does.
+pub fn ramp_overshoot(zeta: f64, half_s: f64, ramp_s: f64) -> f64 {
+    let w = std::f64::consts::PI / half_s;
+    let h = 1e-6;
+    let per_sample = 1000;
+    let (mut r, mut rd, mut peak) = (0.0f64, 0.0f64, 0.0f64);
+    let mut window = std::collections::VecDeque::new();
+    let end = ramp_s + 20.0 * half_s;
+    let mut i: u64 = 0;
+    while (i as f64) * h < end {
+        let t = i as f64 * h;
+        let (rw, rw_d) = if t < ramp_s {
+            (t / ramp_s, 1.0 / ramp_s)
+        } else {
+            (1.0, 0.0)
+        };
+        // Semi-implicit Euler: the speed first, the rate with it.
+        rd += (w * w * (rw - r) + 2.0 * zeta * w * (rw_d - rd)) * h;
+        r += rd * h;
+        i += 1;
+        if i.is_multiple_of(per_sample) {
+            window.push_back(r);
+            if window.len() > 10 {
+                window.pop_front();
+            }
+            peak = peak.max(window.iter().sum::<f64>() / window.len() as f64);
+        }
+    }
+    peak
+}
+
 /// The yaw ringing of a profile: cruising at its fast-run top speed, the
 /// right wheel falls a step behind as the firmware's unshaped correction
 /// makes it (8 intervals each 1/8 longer), and as its shaped one does
@@ -736,16 +828,7 @@ pub fn yaw_ringing_at(robot: &Robot, f: &FirmwareParams, sub_step: f64) -> YawRi
     // Per half period the swing shrinks by e^(−ζπ/√(1−ζ²)).
     let decay = swings.windows(2).map(|w| (w[0] / w[1]).ln()).sum::<f64>()
         / swings.len().saturating_sub(1).max(1) as f64;
-    let motor = MotorModel::new(&robot.motor);
-    let wheel = robot.wheel_radius_mm / 1000.0;
-    let k_motor = motor.teeth() * motor.pull_out(f.fast_top_speed as f64) / (wheel * wheel);
-    let k = 1.0 / (1.0 / robot.tyre_stiffness_n_m + 1.0 / k_motor);
-    let arm = robot.track_mm / 2000.0;
-    let stiffness = 2.0 * arm * arm * k;
-    let predicted = std::f64::consts::PI * (robot.yaw_inertia_kg_m2 / stiffness).sqrt();
-    // ζ = c / (2·√(K·I)) with the tyres' damping at the same arm.
-    let damping = 2.0 * arm * arm * robot.tyre_damping_n_s_m;
-    let predicted_damping = damping / (2.0 * (stiffness * robot.yaw_inertia_kg_m2).sqrt());
+    let (predicted, predicted_damping) = yaw_mode(robot, f.fast_top_speed as f64);
     YawRinging {
         steps_s: f.fast_top_speed,
         half_period_ms: half * 1000.0,
@@ -997,6 +1080,21 @@ impl Validation {
                     r.half_period_ms,
                     fine.damping_ratio,
                     fine.half_period_ms
+                ));
+            }
+        }
+        for (name, turn, a) in &self.arcs {
+            let Some(predicted) = a.predicted_mu_g else {
+                continue;
+            };
+            let off = a.peak_lateral_mu_g / predicted - 1.0;
+            if off.is_nan() || off.abs() > TURN_PEAK_TOLERANCE {
+                out.push(format!(
+                    "{name} profile: the {} clothoid's lateral acceleration peaks at {:.3} μ·g, not within {:.0} % of first principles' {predicted:.3} (v²/R {:.3} and its ramp's overshoot on the yaw mode)",
+                    if *turn == TurnOf::Search { "search's" } else { "fast runs'" },
+                    a.peak_lateral_mu_g,
+                    TURN_PEAK_TOLERANCE * 100.0,
+                    a.nominal_mu_g
                 ));
             }
         }
