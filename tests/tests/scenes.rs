@@ -210,3 +210,69 @@ fn bad_fault_options_are_named_with_their_line_and_what_was_expected() {
         "{e}"
     );
 }
+
+#[test]
+fn a_profile_is_its_bases_fields_with_its_own_written_over_them() {
+    let robot = Robot::parse(Path::new("r.ron"), ROBOT).unwrap();
+    let [fast, sprint, search] =
+        ["fast", "sprint", "sprint-search"].map(|name| robot.profiles[name].clone());
+    // What `sprint` writes, over `fast`; what `sprint-search` writes, over
+    // `sprint`; everything else is its base's.
+    assert_eq!(sprint.fast_sprint_speed, 1950);
+    assert_eq!(fast.fast_sprint_speed, 1400);
+    assert_eq!(search.fast_sprint_speed, 1950);
+    assert_eq!(search.search_speed, 650);
+    assert_eq!(sprint.search_speed, fast.search_speed);
+    assert_eq!(search.fast_top_speed, fast.fast_top_speed);
+    // A field changed in the base changes in the profiles built on it
+    // (fast's pivot speed: the thesis writes its own).
+    let at = ROBOT.match_indices("pivot_speed: 300").nth(1).unwrap().0;
+    let text = format!("{}pivot_speed: 310{}", &ROBOT[..at], &ROBOT[at + 16..]);
+    let robot = Robot::parse(Path::new("r.ron"), &text).unwrap();
+    for name in ["fast", "sprint", "sprint-search"] {
+        assert_eq!(robot.profiles[name].pivot_speed, 310, "{name}");
+    }
+    assert_eq!(robot.profiles["thesis"].pivot_speed, 300);
+}
+
+#[test]
+fn a_bad_base_is_named_with_its_profiles_line_and_what_was_expected() {
+    let line_of = |text: &str, key: &str| text.lines().position(|l| l.contains(key)).unwrap() + 1;
+    let error = |text: &str| {
+        Robot::parse(Path::new("r.ron"), text)
+            .unwrap_err()
+            .to_string()
+    };
+    // A base that is not a profile: the profiles that are.
+    let text = ROBOT.replace("base: \"fast\"", "base: \"fats\"");
+    let e = error(&text);
+    let line = line_of(&text, "\"sprint\": (");
+    assert!(e.starts_with(&format!("r.ron:{line}:")), "{e}");
+    assert!(e.contains("base `fats` is not a profile"), "{e}");
+    assert!(e.contains("fast, sprint, sprint-search, thesis"), "{e}");
+    // Bases that lead back: `fast` built on `sprint-search`.
+    let text = ROBOT.replace(
+        "\"fast\": (",
+        "\"fast\": (\n            base: \"sprint-search\",",
+    );
+    let e = error(&text);
+    assert!(e.contains("lead back"), "{e}");
+    // A field its base does not have, and a value of the wrong type.
+    for (from, to, what) in [
+        ("search_speed: 650", "search_speeed: 650", "search_speeed"),
+        (
+            "search_speed: 650",
+            "search_speed: \"fast\"",
+            "Expected integer",
+        ),
+    ] {
+        let text = ROBOT.replace(from, to);
+        let e = error(&text);
+        let line = line_of(&text, "\"sprint-search\": (");
+        assert!(e.starts_with(&format!("r.ron:{line}:")), "{e}");
+        assert!(
+            e.contains("profile `sprint-search`") && e.contains(what),
+            "{e}"
+        );
+    }
+}

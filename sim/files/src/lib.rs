@@ -3,7 +3,8 @@
 //!
 //! - [`mazefile`]: maze files (mazefiles text, kerikun11 `.maze`, mms
 //!   `.map` and `.num`), read and written.
-//! - [`robot`]: robot files (RON): every physical and firmware parameter.
+//! - [`robot`]: robot files (RON): every physical and firmware parameter,
+//!   the firmware's in [`profiles`] that may build on one another.
 //! - [`scene`]: scene files (RON): maze, robot, algorithm, runs, seed,
 //!   touches and [`fault`]s.
 //! - [`ron_file`]: reading RON with located errors.
@@ -14,6 +15,7 @@
 
 pub mod fault;
 pub mod mazefile;
+pub mod profiles;
 pub mod robot;
 pub mod ron_file;
 pub mod scene;

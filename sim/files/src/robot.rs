@@ -4,11 +4,11 @@
 //! Body frame: origin at the midpoint of the wheel axle, x forward, y to the
 //! left, millimetres and degrees unless a field's name says otherwise.
 
-use std::collections::BTreeMap;
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use crate::profiles::Profiles;
 use crate::ron_file::{self, RonError};
 
 /// Standard gravity, m/s².
@@ -60,8 +60,9 @@ pub struct Robot {
     /// The five IR sensors and their receivers.
     pub ir: Ir,
     /// The firmware's speed, turn and acceleration choices, by name (a
-    /// scene picks one): `thesis` drives as the thesis did.
-    pub profiles: BTreeMap<String, FirmwareParams>,
+    /// scene picks one): `thesis` drives as the thesis did. A profile may
+    /// name a `base` profile and only the fields it changes.
+    pub profiles: Profiles,
     /// Largest share of μ·g the firmware's accelerations may use.
     pub grip_margin: f64,
 }
@@ -252,7 +253,7 @@ impl Robot {
 
     /// Parses and checks robot text; `path` names it in errors.
     pub fn parse(path: &Path, text: &str) -> Result<Robot, RonError> {
-        let robot: Robot = ron_file::parse(path, text)?;
+        let robot: Robot = ron_file::parse(path, text).map_err(|e| at_profile(e, text))?;
         robot
             .check()
             .map_err(|(field, expected)| RonError::field(path, text, field, expected))?;
@@ -602,4 +603,44 @@ fn convex(p: &[(f64, f64)]) -> bool {
         let (a, b, c) = (p[i], p[(i + 1) % p.len()], p[(i + 2) % p.len()]);
         (b.0 - a.0) * (c.1 - b.1) - (b.1 - a.1) * (c.0 - b.0) > 0.0
     })
+}
+
+/// A profile's error ("profile `NAME`: …", raised once the profiles are
+/// read, so RON places it where they end) placed at the line that names
+/// that profile (`"NAME": (`).
+fn at_profile(e: RonError, text: &str) -> RonError {
+    let RonError::Syntax {
+        file,
+        line,
+        column,
+        message,
+    } = e
+    else {
+        return e;
+    };
+    let named = message
+        .strip_prefix("profile `")
+        .and_then(|rest| rest.split_once('`'))
+        .map(|(name, _)| format!("\"{name}\""));
+    let found = named.and_then(|key| {
+        text.lines().position(|l| {
+            let code = l.split("//").next().unwrap_or("");
+            code.find(&key)
+                .is_some_and(|i| code[i + key.len()..].trim_start().starts_with(':'))
+        })
+    });
+    match found {
+        Some(i) => RonError::Syntax {
+            file,
+            line: i + 1,
+            column: 1,
+            message,
+        },
+        None => RonError::Syntax {
+            file,
+            line,
+            column,
+            message,
+        },
+    }
 }
