@@ -455,9 +455,9 @@ pub struct ArcOffset {
     pub nominal_mu_g: f64,
     /// A clothoid's lateral peak from first principles: v²/R times the
     /// overshoot its yaw rate's ramp leaves on the yaw mode
-    /// ([`ramp_overshoot`] with [`yaw_mode`] at the turn's speed and the
-    /// ramp over the robot file's yaw period, as
-    /// `firmware_core::Config::turn_accel` times it). None for the thesis'
+    /// ([`ramp_overshoot`] with [`yaw_mode`] at the turn's speed, the ramp
+    /// as long as `firmware_core::Config::turn_accel` makes it). None for
+    /// the thesis'
     /// turn, whose inner wheel slides (docs/physics.md, "Clothoid turns").
     pub predicted_mu_g: Option<f64>,
 }
@@ -619,7 +619,13 @@ pub fn arc_offset(robot: &Robot, profile: &FirmwareParams, turn: TurnOf) -> ArcO
         nominal_mu_g: nominal,
         predicted_mu_g: clothoid.then(|| {
             let (half, zeta) = yaw_mode(robot, rate);
-            let ramp = 2.0 * cfg.yaw_half_period_us as f64 * 1e-6;
+            // The firmware parts the wheels by Δ = v·b/R at its turn
+            // acceleration (over the robot file's yaw period, or 0.1 s
+            // without one).
+            let fast = turn == TurnOf::FastRun;
+            let g = cfg.turn_geometry(0, true, fast);
+            let delta = rate * g.half_track_um as f64 / g.radius_um.max(1) as f64;
+            let ramp = delta / cfg.turn_accel(rate as u32, fast) as f64;
             nominal * ramp_overshoot(zeta, half, ramp)
         }),
     }
