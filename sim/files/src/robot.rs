@@ -621,26 +621,12 @@ fn at_profile(e: RonError, text: &str) -> RonError {
     let named = message
         .strip_prefix("profile `")
         .and_then(|rest| rest.split_once('`'))
-        .map(|(name, _)| format!("\"{name}\""));
-    let found = named.and_then(|key| {
-        text.lines().position(|l| {
-            let code = l.split("//").next().unwrap_or("");
-            code.find(&key)
-                .is_some_and(|i| code[i + key.len()..].trim_start().starts_with(':'))
-        })
-    });
-    match found {
-        Some(i) => RonError::Syntax {
-            file,
-            line: i + 1,
-            column: 1,
-            message,
-        },
-        None => RonError::Syntax {
-            file,
-            line,
-            column,
-            message,
-        },
+        .and_then(|(name, _)| ron_file::line_of(text, &format!("\"{name}\"")));
+    let (line, column) = named.map_or((line, column), |l| (l, 1));
+    RonError::Syntax {
+        file,
+        line,
+        column,
+        message,
     }
 }

@@ -43,16 +43,7 @@ pub enum RonError {
 impl RonError {
     /// An error on `field` of the RON `text` read from `path`.
     pub fn field(path: &Path, text: &str, field: &'static str, expected: String) -> RonError {
-        // The field's name as a word followed by a colon, outside comments.
-        let names = |l: &str| {
-            let code = l.split("//").next().unwrap_or("");
-            code.match_indices(field).any(|(i, _)| {
-                let before = code[..i].chars().next_back();
-                !before.is_some_and(|c| c.is_alphanumeric() || c == '_')
-                    && code[i + field.len()..].trim_start().starts_with(':')
-            })
-        };
-        let line = text.lines().position(names).map_or(1, |i| i + 1);
+        let line = line_of(text, field).unwrap_or(1);
         RonError::Field {
             file: path.to_path_buf(),
             line,
@@ -60,6 +51,21 @@ impl RonError {
             expected,
         }
     }
+}
+
+/// The 1-based line where `key` first appears as a word followed by a
+/// colon, outside comments (a field's name, or a map key written with its
+/// quotes).
+pub fn line_of(text: &str, key: &str) -> Option<usize> {
+    let names = |l: &str| {
+        let code = l.split("//").next().unwrap_or("");
+        code.match_indices(key).any(|(i, _)| {
+            let before = code[..i].chars().next_back();
+            !before.is_some_and(|c| c.is_alphanumeric() || c == '_')
+                && code[i + key.len()..].trim_start().starts_with(':')
+        })
+    };
+    text.lines().position(names).map(|i| i + 1)
 }
 
 /// The text of a file.

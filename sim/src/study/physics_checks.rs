@@ -32,9 +32,13 @@ use crate::physics::mouse::{Mouse, ROTOR_DT, StepSample};
 use crate::physics::stepper::MotorModel;
 use crate::physics::world::Pose;
 use crate::robot::{FirmwareParams, G, Robot};
+use crate::twin::judge::MovingMean;
 
 /// Physics rate of the checks, steps/s (the scenes' default).
 const PHYSICS_HZ: f64 = 1000.0;
+
+/// Physics steps in the judge's 10 ms mean of an acceleration.
+const MEAN_STEPS: usize = (PHYSICS_HZ / 100.0) as usize;
 
 /// Launches up to the traction limit less this share of μ·g must hold:
 /// the full-step torque ripple makes the tyres slide now and then a little
@@ -46,9 +50,9 @@ const HOLDS_BELOW_MU_G: f64 = 0.15;
 const FORMULA_MU_G: f64 = 0.05;
 
 /// How far a clothoid's measured lateral peak may be from first
-/// principles' (v²/R and its ramp's overshoot on the yaw mode): the
-/// firmware's held wheel speeds are whole timer counts and its ramps
-/// whole table steps.
+/// principles' (v²/R and its ramp's overshoot on the yaw mode): room for
+/// the firmware's held wheel speeds being whole timer counts and its
+/// ramps whole table steps (the shipped turns are within 2 %).
 const TURN_PEAK_TOLERANCE: f64 = 0.05;
 
 /// The wheels' share of the weight at rest: the rest is on the skid on
@@ -295,17 +299,14 @@ pub fn lateral_slip(robot: &Robot) -> SlipOnset {
     let mu_g = robot.tyre_mu * G;
     let mut onset = f64::NAN;
     let mut sliding_for = 0.0;
-    let mut window = std::collections::VecDeque::new();
+    let mut window = MovingMean::default();
     while rig.t < top / centre_accel {
         let s = rig.step();
-        window.push_back(s.lateral.abs());
-        if window.len() > 10 {
-            window.pop_front();
-        }
+        let mean = window.push(s.lateral.abs(), MEAN_STEPS);
         let sliding = s.slip[0].max(s.slip[1]) > robot.slip_threshold_m_s;
         sliding_for = if sliding { sliding_for + rig.dt } else { 0.0 };
         if sliding_for >= SLIDING_S {
-            onset = window.iter().sum::<f64>() / window.len() as f64 / mu_g;
+            onset = mean / mu_g;
             break;
         }
     }
@@ -585,17 +586,14 @@ pub fn arc_offset(robot: &Robot, profile: &FirmwareParams, turn: TurnOf) -> ArcO
     // stays `th`.
     let (mut low, mut high) = (f64::INFINITY, f64::NEG_INFINITY);
     let mut slid = 0.0;
-    let mut window = std::collections::VecDeque::new();
+    let mut window = MovingMean::default();
     let mut peak: f64 = 0.0;
     while rig.t < end - 1e-9 {
         let sample = rig.step();
-        window.push_back(sample.lateral);
-        if window.len() > 10 {
-            window.pop_front();
-        }
+        let mean = window.push(sample.lateral, MEAN_STEPS);
         if rig.t > arc_start {
             slid += sample.slid[0] + sample.slid[1];
-            peak = peak.max((window.iter().sum::<f64>() / window.len() as f64).abs());
+            peak = peak.max(mean.abs());
         }
         if rig.t >= end - 0.2 {
             let off = rig.mouse.world.pose().heading - th;
@@ -746,9 +744,10 @@ fn yaw_mode(robot: &Robot, steps_s: f64) -> (f64, f64) {
 pub fn ramp_overshoot(zeta: f64, half_s: f64, ramp_s: f64) -> f64 {
     let w = std::f64::consts::PI / half_s;
     let h = 1e-6;
-    let per_sample = 1000;
+    // One sample a physics step.
+    let per_sample = (1.0 / (PHYSICS_HZ * h)).round() as u64;
     let (mut r, mut rd, mut peak) = (0.0f64, 0.0f64, 0.0f64);
-    let mut window = std::collections::VecDeque::new();
+    let mut window = MovingMean::default();
     let end = ramp_s + 20.0 * half_s;
     let mut i: u64 = 0;
     while (i as f64) * h < end {
@@ -763,11 +762,7 @@ pub fn ramp_overshoot(zeta: f64, half_s: f64, ramp_s: f64) -> f64 {
         r += rd * h;
         i += 1;
         if i.is_multiple_of(per_sample) {
-            window.push_back(r);
-            if window.len() > 10 {
-                window.pop_front();
-            }
-            peak = peak.max(window.iter().sum::<f64>() / window.len() as f64);
+            peak = peak.max(window.push(r, MEAN_STEPS));
         }
     }
     peak

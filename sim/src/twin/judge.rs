@@ -22,6 +22,24 @@ const REST_M_S: f64 = 0.001;
 /// How long the mouse must stay so slow to be at rest, s.
 const REST_S: f64 = 0.05;
 
+/// The mean of the last samples, as the judge takes an acceleration (the
+/// last 10 ms of physics steps): the checks of `mousetwin validate` take
+/// theirs the same way.
+#[derive(Clone, Debug, Default)]
+pub struct MovingMean(VecDeque<f64>);
+
+impl MovingMean {
+    /// Adds `x`; the mean of the last `len` samples (all of them while
+    /// there are fewer).
+    pub fn push(&mut self, x: f64, len: usize) -> f64 {
+        self.0.push_back(x);
+        if self.0.len() > len {
+            self.0.pop_front();
+        }
+        self.0.iter().sum::<f64>() / self.0.len() as f64
+    }
+}
+
 /// What the judge has seen.
 pub(super) struct Judge {
     start: Cell,
@@ -31,8 +49,8 @@ pub(super) struct Judge {
     current: Option<RunReport>,
     /// The timed runs, in order.
     pub runs: Vec<RunReport>,
-    lateral_window: VecDeque<f64>,
-    forward_window: VecDeque<f64>,
+    lateral_window: MovingMean,
+    forward_window: MovingMean,
     /// Wall contacts begun.
     pub contacts: u32,
     lost_at_start: u64,
@@ -63,8 +81,8 @@ impl Judge {
             heading_q: quarter(pose.heading).unwrap_or(0),
             current: None,
             runs: Vec::new(),
-            lateral_window: VecDeque::new(),
-            forward_window: VecDeque::new(),
+            lateral_window: MovingMean::default(),
+            forward_window: MovingMean::default(),
             contacts: 0,
             lost_at_start: 0,
             touches: 0,
@@ -78,21 +96,13 @@ impl Judge {
     /// The lateral acceleration over μ·g as a mean over the last `window`
     /// physics steps (10 ms), `lateral` (m/s²) the newest.
     pub fn lateral(&mut self, lateral: f64, window: usize, mu_g: f64) -> f64 {
-        self.lateral_window.push_back(lateral);
-        if self.lateral_window.len() > window {
-            self.lateral_window.pop_front();
-        }
-        (self.lateral_window.iter().sum::<f64>() / self.lateral_window.len() as f64).abs() / mu_g
+        self.lateral_window.push(lateral, window).abs() / mu_g
     }
 
     /// The forward acceleration over μ·g as a mean over the last `window`
     /// physics steps (10 ms), `forward` (m/s²) the newest; signed.
     pub fn forward(&mut self, forward: f64, window: usize, mu_g: f64) -> f64 {
-        self.forward_window.push_back(forward);
-        if self.forward_window.len() > window {
-            self.forward_window.pop_front();
-        }
-        self.forward_window.iter().sum::<f64>() / self.forward_window.len() as f64 / mu_g
+        self.forward_window.push(forward, window) / mu_g
     }
 
     /// Wall contacts: each one begun is counted; pressing on a wall for
