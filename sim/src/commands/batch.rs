@@ -136,7 +136,19 @@ impl Batch {
 
 /// The batch's worst turns, three of each kind, on standard error.
 fn print_worst_turns(w: &WorstTurns) {
-    eprintln!("{} turns measured; the worst:", w.count);
+    let f = &w.fast;
+    eprintln!(
+        "{} turns measured; of the {} in fast runs, {} entered more than {}° off their way in and {} more than {} mm beside their line, {} came within {} mm of a wall",
+        w.count,
+        f.count,
+        f.heading_off,
+        turns::OFF_HEADING_DEG,
+        f.offset_off,
+        turns::OFF_OFFSET_MM,
+        f.tight,
+        turns::TIGHT_MM
+    );
+    eprintln!("the worst:");
     let kinds = [
         ("least clearance", &w.tightest),
         ("widest exit", &w.widest_exit),

@@ -15,7 +15,7 @@ use crate::mazefile;
 use crate::scene::Loaded;
 use crate::twin::ReceiversReport;
 use crate::twin::mcu::McuReport;
-use crate::twin::turns::{TurnReport, TurnSummary};
+use crate::twin::turns::{FastTurns, TurnReport, TurnSummary};
 use crate::twin::{self, Options, RunReport, TimeSplit};
 
 /// One shard of a batch: the mazes whose index in the sorted list is
@@ -331,6 +331,8 @@ pub struct Summary {
 pub struct WorstTurns {
     /// Turns measured in all.
     pub count: usize,
+    /// The fast-run turns off their line or tight, in all.
+    pub fast: FastTurns,
     /// Least clearance to a wall or post first.
     pub tightest: Vec<(String, TurnReport)>,
     /// Largest exit offset from the centre line first.
@@ -360,6 +362,9 @@ impl WorstTurns {
         };
         Some(WorstTurns {
             count: measured.iter().map(|(_, s)| s.count).sum(),
+            fast: measured
+                .iter()
+                .fold(FastTurns::default(), |all, (_, s)| all + s.fast),
             tightest: worst(|s| &s.tightest, |t| -t.clearance_mm),
             widest_exit: worst(|s| &s.widest_exit, |t| t.exit_offset_mm.abs()),
             hardest: worst(|s| &s.hardest, |t| t.peak_lateral_mu_g),

@@ -180,11 +180,69 @@ impl Turns {
     }
 }
 
+/// A fast-run turn entered with more heading error than this is counted
+/// off its line, degrees: it turns the path after it by that much.
+pub const OFF_HEADING_DEG: f64 = 3.0;
+
+/// A fast-run turn entered farther than this from its centre line is
+/// counted off its line, mm: an arc begun that far aside ends that far
+/// late, or the other way round.
+pub const OFF_OFFSET_MM: f64 = 15.0;
+
+/// A fast-run turn that comes closer than this to a wall or post is
+/// counted tight, mm.
+pub const TIGHT_MM: f64 = 10.0;
+
+/// How many fast-run turns were entered off their line, or came close to
+/// the walls: the spread under the worst turn, which one crash or none
+/// hides.
+#[derive(Clone, Copy, Debug, Default, Serialize, PartialEq)]
+pub struct FastTurns {
+    /// Fast-run turns measured.
+    pub count: usize,
+    /// Entered more than [`OFF_HEADING_DEG`] off the way in.
+    pub heading_off: usize,
+    /// Entered more than [`OFF_OFFSET_MM`] beside the centre line.
+    pub offset_off: usize,
+    /// Closer than [`TIGHT_MM`] to a wall or post.
+    pub tight: usize,
+}
+
+impl FastTurns {
+    /// The counts over `turns`' fast-run turns.
+    pub fn of(turns: &[TurnReport]) -> FastTurns {
+        let fast: Vec<_> = turns.iter().filter(|t| t.run == "fast").collect();
+        let count = |f: fn(&TurnReport) -> bool| fast.iter().filter(|t| f(t)).count();
+        FastTurns {
+            count: fast.len(),
+            heading_off: count(|t| t.entry_heading_deg.abs() > OFF_HEADING_DEG),
+            offset_off: count(|t| t.entry_offset_mm.abs() > OFF_OFFSET_MM),
+            tight: count(|t| t.clearance_mm < TIGHT_MM),
+        }
+    }
+}
+
+impl std::ops::Add for FastTurns {
+    type Output = FastTurns;
+
+    /// The counts of both.
+    fn add(self, o: FastTurns) -> FastTurns {
+        FastTurns {
+            count: self.count + o.count,
+            heading_off: self.heading_off + o.heading_off,
+            offset_off: self.offset_off + o.offset_off,
+            tight: self.tight + o.tight,
+        }
+    }
+}
+
 /// A batch's view of a run's turns: how many, and the worst of each kind.
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct TurnSummary {
     /// Turns measured.
     pub count: usize,
+    /// The fast-run turns off their line or tight.
+    pub fast: FastTurns,
     /// The turn with the smallest clearance.
     pub tightest: Option<TurnReport>,
     /// The turn with the largest exit offset (either side).
@@ -204,6 +262,7 @@ impl TurnSummary {
         };
         TurnSummary {
             count: turns.len(),
+            fast: FastTurns::of(turns),
             tightest: worst(|t| -t.clearance_mm),
             widest_exit: worst(|t| t.exit_offset_mm.abs()),
             hardest: worst(|t| t.peak_lateral_mu_g),
@@ -256,5 +315,38 @@ mod tests {
         // Straight on from (1, 1) east: no turn.
         turns.crossed(Some(c), Some(Cell::new(2, 1)), exit, 2.0, Some("search"));
         assert_eq!(turns.done.len(), 1);
+    }
+
+    #[test]
+    fn fast_turns_count_the_fast_runs_turns_entered_off_their_line_or_tight() {
+        let turn = |run, heading: f64, offset: f64, clearance| TurnReport {
+            run,
+            t_s: 0.0,
+            cell: (0, 0),
+            turn: "left",
+            entry_offset_mm: offset,
+            entry_heading_deg: heading,
+            exit_offset_mm: 0.0,
+            exit_heading_deg: 0.0,
+            clearance_mm: clearance,
+            peak_lateral_mu_g: 0.0,
+            peak_slip_m_s: 0.0,
+        };
+        let turns = [
+            // On its line, and at each limit: not counted.
+            turn("fast", 0.5, 2.0, 30.0),
+            turn("fast", -OFF_HEADING_DEG, OFF_OFFSET_MM, TIGHT_MM),
+            // Past them, either way.
+            turn("fast", -3.5, 1.0, 30.0),
+            turn("fast", 1.0, -16.0, 9.0),
+            // A search turn counts for none of them.
+            turn("search", 9.0, 40.0, 1.0),
+        ];
+        let f = FastTurns::of(&turns);
+        assert_eq!(
+            (f.count, f.heading_off, f.offset_off, f.tight),
+            (4, 1, 1, 1)
+        );
+        assert_eq!((f + f).heading_off, 2);
     }
 }
