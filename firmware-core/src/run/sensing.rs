@@ -49,12 +49,17 @@ const STOP_FIX_MOST_UM: i64 = 40_000;
 const AGREE_UM: i64 = 8_000;
 
 /// Net posture corrections the receivers may ask for on one straight of a
-/// fast run: 8 steps of difference between the wheels turn the mouse by
-/// 5°. At the fast run's speeds the mouse crosses its line before the
-/// receivers say so, and past that angle it came out of the next turn
-/// into the wall. The search, at 200 steps/s, needs all its corrections
-/// to take out what its turns leave.
-pub(super) const STEER_MOST: i8 = 8;
+/// fast run: 5 steps of difference between the wheels turn the mouse by
+/// 3.1° (step/track, 0.625° each), which still takes it 9.8 mm across in
+/// a cell. At the fast run's speeds the mouse crosses its line before the
+/// receivers say so, and the heading a straight ends with rides through
+/// the turns after it: a staircase of turns turns its whole path by it.
+/// Over the classic mazes' fast-run turns (docs/physics.md, "The fast
+/// runs' steering bound") 5 left the fewest entered more than 3° or 15 mm
+/// off its line: 17 and 31 of 10 634, where 8 (to session 26) left 129 and
+/// 93. The search, which has no bound, needs all its corrections to take
+/// out what its turns leave.
+pub(super) const STEER_MOST: i8 = 5;
 
 /// Left wheel steps of straight at speed (a cell and a half) over which a
 /// diagonal that reads "close" in every steady read is taken to be stuck.
@@ -569,9 +574,11 @@ impl Firmware<'_> {
         // accelerates, so that it may sprint without a cruise
         // (docs/physics.md, "Corrections on the ramp").
         let ramps = self.fast_table && self.cfg.fast_ramp_corrections;
-        // Not while one motor has begun the next segment: the correction
-        // would be counted against the one being left.
-        if ramps && !self.queue.paired() {
+        // In a fast run, not while one motor has begun the next segment:
+        // the correction would be counted against the straight begun, and
+        // its count then cleared as the other motor begins it too (with
+        // `STEER_MOST` at 5 a straight of `fast`'s took a sixth so).
+        if self.fast_table && !self.queue.paired() {
             return false;
         }
         let d = &mut self.drives[m];

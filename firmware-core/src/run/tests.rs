@@ -762,7 +762,7 @@ fn the_front_walls_near_level_moves_the_stop_by_at_most_40_mm() {
 }
 
 #[test]
-fn in_a_fast_run_the_receivers_turn_the_mouse_by_at_most_five_degrees_on_a_straight() {
+fn in_a_fast_run_the_receivers_turn_the_mouse_by_at_most_three_degrees_on_a_straight() {
     // The fast run's table from the first straight on.
     let cfg = FAST_AT_SEARCH_SPEEDS;
     let tables = Tables::new(&cfg);
@@ -770,7 +770,7 @@ fn in_a_fast_run_the_receivers_turn_the_mouse_by_at_most_five_degrees_on_a_strai
     // start): each straight steers left, a step in every gap of 12 while
     // it cruises, until the corrections have turned the mouse by
     // STEER_MOST steps: the first straight (to step 115) and the second
-    // cell's (to 344) by 16 at step 330. The search, which has no such
+    // cell's (to 344) by 10 at step 330. The search, which has no such
     // limit, takes 17 on the second alone.
     let seen = |step: i64| {
         let right = if step < 10 { SIDE_NEAR } else { SIDE_NONE };
@@ -789,7 +789,7 @@ fn in_a_fast_run_the_receivers_turn_the_mouse_by_at_most_five_degrees_on_a_strai
     // So with corrections on the ramp, which may come while one motor has
     // begun the next straight and the other not: they wait until both
     // have (counted against the straight being left, and its count then
-    // cleared, a ninth made it 17).
+    // cleared, a sixth made it 11).
     let ramps = Config {
         fast_ramp_corrections: true,
         ..cfg
@@ -812,7 +812,8 @@ fn corrections_come_no_closer_than_the_posture_gaps_time() {
     // The straight above, far from the left wall, the fast run at
     // 200 steps/s: 12 steps (the step gap) are 60 ms there. A time gap of
     // 120 ms (24 steps at that speed) halves the corrections made by
-    // step 200.
+    // step 80 (where the step gap's reach the first straight's
+    // `STEER_MOST`).
     let steered_by = |cfg: Config, step: i64| {
         let tables = Tables::new(&cfg);
         let seen = |s: i64| {
@@ -830,14 +831,11 @@ fn corrections_come_no_closer_than_the_posture_gaps_time() {
         posture_gap_us: 120_000,
         ..FAST_AT_SEARCH_SPEEDS
     };
-    let (steps, fewer) = (
-        steered_by(FAST_AT_SEARCH_SPEEDS, 200),
-        steered_by(timed, 200),
-    );
-    // 14 against 8: the first comes at the same step, and every next one
+    let (steps, fewer) = (steered_by(FAST_AT_SEARCH_SPEEDS, 80), steered_by(timed, 80));
+    // 5 against 3: the first comes at the same step, and every next one
     // 24 steps after the one before, not 12.
     assert!(
-        steps >= 12 && 2 * fewer <= steps + 2,
+        steps >= 5 && 2 * fewer <= steps + 2,
         "{steps} against {fewer}"
     );
 }
@@ -964,12 +962,13 @@ fn a_fast_run_too_turns_back_what_its_corrections_turned_it_by_beyond_their_mean
         );
         hw.steps[1] - hw.steps[0]
     };
-    // 10 corrections out, 5 on average: 5 turned back (without the turn
-    // back, as before session 16, a fast run was at 11 by step 330, as it
-    // is when the wall ends).
-    assert_eq!(steered_at(SIDE_NEAR, 150), 10);
-    assert_eq!(steered_at(SIDE_NEAR, 330), 5);
-    assert_eq!(steered_at(SIDE_NONE, 330), 11);
+    // 9 corrections out (the first straight's held at `STEER_MOST` from
+    // step 80 to its end at 115), 4 on average: 5 turned back (without
+    // the turn back, as before session 16, a fast run kept all 9, as it
+    // does when the wall ends).
+    assert_eq!(steered_at(SIDE_NEAR, 160), 9);
+    assert_eq!(steered_at(SIDE_NEAR, 330), 4);
+    assert_eq!(steered_at(SIDE_NONE, 330), 9);
 }
 
 /// Fast runs in clothoids at 500 steps/s, a staircase's at 480, on the
