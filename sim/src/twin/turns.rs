@@ -186,11 +186,13 @@ pub const OFF_HEADING_DEG: f64 = 3.0;
 
 /// A fast-run turn entered farther than this from its centre line is
 /// counted off its line, mm: an arc begun that far aside ends that far
-/// late, or the other way round.
+/// late, and the firmware's position fixes move a cell edge by at most
+/// this much.
 pub const OFF_OFFSET_MM: f64 = 15.0;
 
 /// A fast-run turn that comes closer than this to a wall or post is
-/// counted tight, mm.
+/// counted tight, mm: under a third of the 33–38 mm the classic batch's
+/// turns on their line leave.
 pub const TIGHT_MM: f64 = 10.0;
 
 /// How many fast-run turns were entered off their line, or came close to
