@@ -161,19 +161,25 @@ impl Config {
         (radius.saturating_sub(half_track), radius + half_track)
     }
 
+    /// How far a clothoid turn's wheels part at its arc, steps/s, for a
+    /// turn at `speed` steps/s: each wheel's speed changes by Δ = v·b/R
+    /// (b half the track, R the turn's radius; a fast run's turn if
+    /// `fast`, else the search's).
+    pub const fn turn_parting(&self, speed: u32, fast: bool) -> u64 {
+        let radius = self.turn_radius(fast);
+        speed as u64 * (self.track_um as u64 / 2) / if radius == 0 { 1 } else { radius }
+    }
+
     /// The acceleration at which a clothoid turn's wheels part, steps/s²,
     /// for a turn at `speed` steps/s: each wheel changes speed by
-    /// Δ = v·b/R (b half the track, R the turn's radius) over the body's
-    /// whole yaw period (twice [`Config::yaw_half_period_us`]), so that the
+    /// [`Config::turn_parting`] over the body's whole yaw period (twice [`Config::yaw_half_period_us`]), so that the
     /// yaw rate's ramp leaves little ringing behind it: none on an undamped
     /// mode, and on the twin's (damping ratio 0.16) an overshoot of 8 %
     /// (`mousetwin validate`'s turn check). Without a yaw period, over
     /// 0.1 s. A
     /// fast run's turn if `fast`, else the search's.
     pub const fn turn_accel(&self, speed: u32, fast: bool) -> u32 {
-        let radius = self.turn_radius(fast);
-        let delta =
-            speed as u64 * (self.track_um as u64 / 2) / if radius == 0 { 1 } else { radius };
+        let delta = self.turn_parting(speed, fast);
         let period_us = if self.yaw_half_period_us == 0 {
             100_000
         } else {

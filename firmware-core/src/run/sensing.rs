@@ -55,9 +55,9 @@ const AGREE_UM: i64 = 8_000;
 /// receivers say so, and the heading a straight ends with rides through
 /// the turns after it: a staircase of turns turns its whole path by it.
 /// Over the classic mazes' fast-run turns (docs/physics.md, "The fast
-/// runs' steering bound") 5 left the fewest entered off their line: 17 of
-/// 10 634 more than 3° off and 31 more than 15 mm beside it, where 8 (to
-/// session 26) left 129 and 93, 6 72 and 78, 4 14 and 55. The search,
+/// runs' steering bound"), of 10 634 at 5, 17 were entered more than 3°
+/// off and 31 more than 15 mm beside their line; 8 (to session 26) left
+/// 129 and 93, 6 72 and 78, 4 14 and 55. The search,
 /// which has no bound, needs all its corrections to take out what its
 /// turns leave.
 pub(super) const STEER_MOST: i8 = 5;

@@ -299,10 +299,10 @@ pub fn lateral_slip(robot: &Robot) -> SlipOnset {
     let mu_g = robot.tyre_mu * G;
     let mut onset = f64::NAN;
     let mut sliding_for = 0.0;
-    let mut window = MovingMean::default();
+    let mut window = MovingMean::new(MEAN_STEPS);
     while rig.t < top / centre_accel {
         let s = rig.step();
-        let mean = window.push(s.lateral.abs(), MEAN_STEPS);
+        let mean = window.push(s.lateral.abs());
         let sliding = s.slip[0].max(s.slip[1]) > robot.slip_threshold_m_s;
         sliding_for = if sliding { sliding_for + rig.dt } else { 0.0 };
         if sliding_for >= SLIDING_S {
@@ -586,11 +586,11 @@ pub fn arc_offset(robot: &Robot, profile: &FirmwareParams, turn: TurnOf) -> ArcO
     // stays `th`.
     let (mut low, mut high) = (f64::INFINITY, f64::NEG_INFINITY);
     let mut slid = 0.0;
-    let mut window = MovingMean::default();
+    let mut window = MovingMean::new(MEAN_STEPS);
     let mut peak: f64 = 0.0;
     while rig.t < end - 1e-9 {
         let sample = rig.step();
-        let mean = window.push(sample.lateral, MEAN_STEPS);
+        let mean = window.push(sample.lateral);
         if rig.t > arc_start {
             slid += sample.slid[0] + sample.slid[1];
             peak = peak.max(mean.abs());
@@ -621,8 +621,7 @@ pub fn arc_offset(robot: &Robot, profile: &FirmwareParams, turn: TurnOf) -> ArcO
             // acceleration (over the robot file's yaw period, or 0.1 s
             // without one).
             let fast = turn == TurnOf::FastRun;
-            let g = cfg.turn_geometry(0, true, fast);
-            let delta = rate * g.half_track_um as f64 / g.radius_um.max(1) as f64;
+            let delta = cfg.turn_parting(rate as u32, fast) as f64;
             let ramp = delta / cfg.turn_accel(rate as u32, fast) as f64;
             nominal * ramp_overshoot(zeta, half, ramp)
         }),
@@ -747,7 +746,7 @@ pub fn ramp_overshoot(zeta: f64, half_s: f64, ramp_s: f64) -> f64 {
     // One sample a physics step.
     let per_sample = (1.0 / (PHYSICS_HZ * h)).round() as u64;
     let (mut r, mut rd, mut peak) = (0.0f64, 0.0f64, 0.0f64);
-    let mut window = MovingMean::default();
+    let mut window = MovingMean::new(MEAN_STEPS);
     let end = ramp_s + 20.0 * half_s;
     let mut i: u64 = 0;
     while (i as f64) * h < end {
@@ -762,7 +761,7 @@ pub fn ramp_overshoot(zeta: f64, half_s: f64, ramp_s: f64) -> f64 {
         r += rd * h;
         i += 1;
         if i.is_multiple_of(per_sample) {
-            peak = peak.max(window.push(r, MEAN_STEPS));
+            peak = peak.max(window.push(r));
         }
     }
     peak

@@ -25,18 +25,29 @@ const REST_S: f64 = 0.05;
 /// The mean of the last samples, as the judge takes an acceleration (the
 /// last 10 ms of physics steps): the checks of `mousetwin validate` take
 /// theirs the same way.
-#[derive(Clone, Debug, Default)]
-pub struct MovingMean(VecDeque<f64>);
+#[derive(Clone, Debug)]
+pub struct MovingMean {
+    len: usize,
+    samples: VecDeque<f64>,
+}
 
 impl MovingMean {
-    /// Adds `x`; the mean of the last `len` samples (all of them while
-    /// there are fewer).
-    pub fn push(&mut self, x: f64, len: usize) -> f64 {
-        self.0.push_back(x);
-        if self.0.len() > len {
-            self.0.pop_front();
+    /// The mean of the last `len` samples (at least one).
+    pub fn new(len: usize) -> MovingMean {
+        MovingMean {
+            len: len.max(1),
+            samples: VecDeque::new(),
         }
-        self.0.iter().sum::<f64>() / self.0.len() as f64
+    }
+
+    /// Adds `x`; the mean of the last samples (all of them while there
+    /// are fewer).
+    pub fn push(&mut self, x: f64) -> f64 {
+        self.samples.push_back(x);
+        if self.samples.len() > self.len {
+            self.samples.pop_front();
+        }
+        self.samples.iter().sum::<f64>() / self.samples.len() as f64
     }
 }
 
@@ -72,8 +83,9 @@ fn quarter(heading: f64) -> Option<i64> {
 
 impl Judge {
     /// The judge of a maze from `start` to `goals`, the mouse set down at
-    /// `pose`.
-    pub fn new(start: Cell, goals: CellSet, pose: Pose) -> Judge {
+    /// `pose`, taking accelerations as means over `window` physics steps
+    /// (10 ms).
+    pub fn new(start: Cell, goals: CellSet, pose: Pose, window: usize) -> Judge {
         Judge {
             start,
             goals,
@@ -81,8 +93,8 @@ impl Judge {
             heading_q: quarter(pose.heading).unwrap_or(0),
             current: None,
             runs: Vec::new(),
-            lateral_window: MovingMean::default(),
-            forward_window: MovingMean::default(),
+            lateral_window: MovingMean::new(window),
+            forward_window: MovingMean::new(window),
             contacts: 0,
             lost_at_start: 0,
             touches: 0,
@@ -93,16 +105,16 @@ impl Judge {
         }
     }
 
-    /// The lateral acceleration over μ·g as a mean over the last `window`
-    /// physics steps (10 ms), `lateral` (m/s²) the newest.
-    pub fn lateral(&mut self, lateral: f64, window: usize, mu_g: f64) -> f64 {
-        self.lateral_window.push(lateral, window).abs() / mu_g
+    /// The lateral acceleration over μ·g as a 10 ms mean, `lateral`
+    /// (m/s²) the newest.
+    pub fn lateral(&mut self, lateral: f64, mu_g: f64) -> f64 {
+        self.lateral_window.push(lateral).abs() / mu_g
     }
 
-    /// The forward acceleration over μ·g as a mean over the last `window`
-    /// physics steps (10 ms), `forward` (m/s²) the newest; signed.
-    pub fn forward(&mut self, forward: f64, window: usize, mu_g: f64) -> f64 {
-        self.forward_window.push(forward, window) / mu_g
+    /// The forward acceleration over μ·g as a 10 ms mean, `forward`
+    /// (m/s²) the newest; signed.
+    pub fn forward(&mut self, forward: f64, mu_g: f64) -> f64 {
+        self.forward_window.push(forward) / mu_g
     }
 
     /// Wall contacts: each one begun is counted; pressing on a wall for

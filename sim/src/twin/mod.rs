@@ -134,7 +134,13 @@ pub fn run_with(loaded: &Loaded, mut options: Options) -> Result<TwinReport, Twi
             (robot.ir.period_us as u64, robot.ir.latency_us as u64),
             scene.time_limit_s,
         ),
-        judge: Judge::new(file.start, file.goals, pose),
+        // Accelerations as 10 ms means.
+        judge: Judge::new(
+            file.start,
+            file.goals,
+            pose,
+            (scene.physics_hz / 100.0).round() as usize,
+        ),
         mcu: Mcu::new(&robot.mcu, robot.timer_hz as u64),
         turns: options.turns.then(Turns::default),
         logger: Logger::default(),
@@ -249,12 +255,10 @@ impl Twin<'_, '_> {
         self.step_index += 1;
         let t = self.clock.secs(end);
         let p = self.board.mouse.pose();
-        // Acceleration over μ·g, as a 10 ms mean.
-        let window = (scene.physics_hz / 100.0).round().max(1.0) as usize;
-        let lateral = self.judge.lateral(sample.lateral, window, self.mu_g);
+        let lateral = self.judge.lateral(sample.lateral, self.mu_g);
         // Only the logs plot the forward mean: no work for it otherwise.
         let forward = if self.events.on() {
-            self.judge.forward(sample.forward, window, self.mu_g)
+            self.judge.forward(sample.forward, self.mu_g)
         } else {
             0.0
         };

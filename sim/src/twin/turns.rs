@@ -213,10 +213,10 @@ pub struct FastTurns {
 impl FastTurns {
     /// The counts over `turns`' fast-run turns.
     pub fn of(turns: &[TurnReport]) -> FastTurns {
-        let fast: Vec<_> = turns.iter().filter(|t| t.run == "fast").collect();
-        let count = |f: fn(&TurnReport) -> bool| fast.iter().filter(|t| f(t)).count();
+        let count =
+            |f: fn(&TurnReport) -> bool| turns.iter().filter(|t| t.run == "fast" && f(t)).count();
         FastTurns {
-            count: fast.len(),
+            count: count(|_| true),
             heading_off: count(|t| t.entry_heading_deg.abs() > OFF_HEADING_DEG),
             offset_off: count(|t| t.entry_offset_mm.abs() > OFF_OFFSET_MM),
             tight: count(|t| t.clearance_mm < TIGHT_MM),
