@@ -24,6 +24,21 @@ pub struct Config {
     /// the thesis' turns, the centre's in clothoids), steps/s: the lead-in
     /// straight slows to it from [`Config::search_speed`].
     pub search_turn_speed: u32,
+    /// The search's straights sprint (0: they cruise at
+    /// [`Config::search_speed`]): a cell's straight from edge to edge
+    /// ramps up toward this speed, steps/s, and back down to
+    /// [`Config::search_turn_speed`] at the next edge, where the next
+    /// cell may turn; the posture corrects on the ramp.
+    pub search_sprint_speed: u16,
+    /// Search speed into and in a continuous turn right after another (a
+    /// staircase's), steps/s (0: [`Config::search_turn_speed`]; at most
+    /// that). Once the search's dropout guard trips
+    /// ([`Config::SEARCH_GUARD_READS`]) every search turn is a staircase's.
+    pub search_stair_turn_speed: u16,
+    /// The straight before and after a staircase turn's arc in the search,
+    /// µm (0: [`Config::turn_straight_um`]): between two arcs the walls
+    /// need room to correct the heading.
+    pub search_stair_turn_straight_um: u16,
     /// Fast-run acceleration, steps/s².
     pub fast_accel: u32,
     /// Fast-run top speed, steps/s.
@@ -52,15 +67,15 @@ pub struct Config {
     /// so that it does not end outside its line (the tyres' lateral give
     /// and the yaw lag carry the mouse out; thesis §4.3: "the real K
     /// differs from R1/R2").
-    pub turn_inset_um: i32,
+    pub turn_inset_um: i16,
     /// Turn calibration: how far the mouse ends behind the arc's end, µm;
     /// the straight after the arc is that much longer.
-    pub turn_lag_um: u32,
+    pub turn_lag_um: u16,
     /// [`Config::turn_inset_um`] for fast-run turns (at the fast-run turn
     /// speed, from the fast-run table), µm.
-    pub fast_turn_inset_um: i32,
+    pub fast_turn_inset_um: i16,
     /// [`Config::turn_lag_um`] for fast-run turns, µm.
-    pub fast_turn_lag_um: u32,
+    pub fast_turn_lag_um: u16,
     /// The search's continuous turns are clothoids at the straight's speed
     /// (else the thesis': the outer wheel at that speed, the inner one
     /// slowed; [`crate::motion::arc`]).
@@ -128,6 +143,12 @@ impl Config {
     /// guard judges them (a search of a few cells reads a few hundred).
     pub const GUARD_READS: u16 = 1000;
 
+    /// Side-wall readings before the search's sprints are judged
+    /// ([`Config::search_sprint_speed`]): healthy receivers miss none of
+    /// the walls, and at 20 % dropouts about 13 of 64 are missed, where
+    /// a 5 % guard stops the sprints from 4.
+    pub const SEARCH_GUARD_READS: u16 = 64;
+
     /// Steps in half the body's yaw period ([`Config::yaw_half_period_us`])
     /// at `counts` timer counts a step; 0 if that is 0.
     pub fn yaw_half_period_steps(&self, counts: u32) -> u16 {
@@ -135,6 +156,25 @@ impl Config {
             .yaw_half_period_us
             .saturating_mul(self.timer_hz / 1_000_000);
         (half / counts.max(1)).min(u16::MAX as u32) as u16
+    }
+
+    /// The search's speed in a staircase's turns, steps/s
+    /// ([`Config::search_stair_turn_speed`]).
+    pub fn stair_turn_speed(&self) -> u32 {
+        match self.search_stair_turn_speed as u32 {
+            0 => self.search_turn_speed,
+            v => v.min(self.search_turn_speed),
+        }
+    }
+
+    /// This configuration with the search's turns its staircase turns'
+    /// ([`Config::search_stair_turn_straight_um`]).
+    pub const fn stair_turns(&self) -> Config {
+        let mut cfg = *self;
+        if self.search_stair_turn_straight_um > 0 {
+            cfg.turn_straight_um = self.search_stair_turn_straight_um;
+        }
+        cfg
     }
 
     /// The straight before and after a continuous 90° turn's arc (a fast

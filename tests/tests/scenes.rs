@@ -119,6 +119,21 @@ fn an_impossible_robot_value_is_named_with_what_was_expected() {
             "guarded_sprint_speed",
         ),
         (
+            "search_sprint_speed: 1000",
+            "search_sprint_speed: 300",
+            "search_sprint_speed",
+        ),
+        (
+            "search_stair_turn_speed: 420",
+            "search_stair_turn_speed: 600",
+            "search_stair_turn_speed",
+        ),
+        (
+            "search_stair_turn_straight_mm: 40.0",
+            "search_stair_turn_straight_mm: 45.0",
+            "search_stair_turn_straight_mm",
+        ),
+        (
             "skids_mm: [(45.0, 0.0), (-40.0, 0.0)]",
             "skids_mm: [(-40.0, 0.0)]",
             "skids_mm",
@@ -249,7 +264,10 @@ fn a_bad_base_is_named_with_its_profiles_line_and_what_was_expected() {
     let line = line_of(&text, "\"sprint\": (");
     assert!(e.starts_with(&format!("r.ron:{line}:")), "{e}");
     assert!(e.contains("base `fats` is not a profile"), "{e}");
-    assert!(e.contains("fast, sprint, sprint-search, thesis"), "{e}");
+    assert!(
+        e.contains("fast, race, sprint, sprint-search, thesis"),
+        "{e}"
+    );
     // Bases that lead back: `fast` built on `sprint-search`.
     let text = ROBOT.replace(
         "\"fast\": (",

@@ -79,6 +79,24 @@ impl Firmware<'_> {
         }
     }
 
+    /// Stops the search's sprints once the side receivers have missed more
+    /// of the walls the search found than the profile allows: its
+    /// straights then cruise at the search speed, and every turn is a
+    /// staircase's.
+    pub(super) fn guard_search_against_dropouts(&mut self) {
+        let guard = self.cfg.dropout_guard_permille as u32;
+        if guard > 0
+            && self.cfg.search_sprint_speed > 0
+            && self.wall_reads.0 >= crate::Config::SEARCH_GUARD_READS
+            && self.missed_more_than(guard)
+        {
+            self.cfg.search_sprint_speed = 0;
+            let stair = self.cfg.stair_turn_speed();
+            self.idx.search_turn = self.tables.search.index_for(self.cfg.timer_hz, stair);
+            self.cfg = self.cfg.stair_turns();
+        }
+    }
+
     /// At rest at the goal: plan the way home.
     pub(super) fn go_home<B: Board>(&mut self, hw: &mut B) {
         self.state = RunState::Returning;

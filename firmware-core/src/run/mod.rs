@@ -494,6 +494,7 @@ impl<'t> Firmware<'t> {
     fn decide_search(&mut self, nav: Option<&mut dyn Navigator>) {
         let walls = self.read_walls();
         self.count_misses(walls);
+        self.guard_search_against_dropouts();
         self.brain.sense(walls);
         let decision = match nav {
             None => self.brain.decide(),

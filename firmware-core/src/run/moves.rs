@@ -46,10 +46,14 @@ impl Firmware<'_> {
 
     /// The table index of a turn's speed, the turn with `before` cells of
     /// straight before it and `after` after it: in fast runs a
-    /// staircase's turn (no full cell of straight on one side) is slower.
+    /// staircase's turn (no full cell of straight on one side) is slower,
+    /// and in the search a turn straight after a turn (`before` 0).
     fn turn_speed(&self, before: u8, after: u8) -> u16 {
         if self.fast_table && before.min(after) <= 1 {
             self.idx.fast_stair_turn
+        } else if !self.fast_table && before == 0 {
+            let speed = self.cfg.stair_turn_speed();
+            self.tables.search.index_for(self.cfg.timer_hz, speed)
         } else {
             self.cruise().1
         }
@@ -141,14 +145,17 @@ impl Firmware<'_> {
                 let speed = self.turn_speed(self.last_cells, mv.cells);
                 entry = speed;
                 let (inset, lag) = self.turn_calibration();
+                let cfg = if !self.fast_table && self.last_cells == 0 {
+                    self.cfg.stair_turns()
+                } else {
+                    self.cfg
+                };
                 // The arc's radius is drawn in by the inset; clothoids
                 // shorten the straights beside it.
-                let arc = self
-                    .cfg
+                let arc = cfg
                     .turn_geometry(inset, self.clothoid_turns(), self.fast_table)
                     .arc(self.table(), speed, self.turn_table(), mv.turn);
-                let lead = self
-                    .cfg
+                let lead = cfg
                     .turn_straight(self.fast_table)
                     .saturating_add_signed(-(arc.shorten_um as i64));
                 if lead > 0 {
@@ -203,8 +210,12 @@ impl Firmware<'_> {
                 && end == End::Cruise
                 && mv.cells == 1
                 && entry > 0;
+            let sprint = self.cfg.search_sprint_speed as u32;
             let (top, last) = if keep {
                 (entry, entry)
+            } else if !self.fast_table && end == End::Cruise && sprint > 0 {
+                let top = self.tables.search.index_for(self.cfg.timer_hz, sprint);
+                (top, self.idx.search_turn)
             } else {
                 (self.straight_top(straight_um, entry, last), last)
             };
@@ -215,7 +226,10 @@ impl Firmware<'_> {
         } else {
             Place::Edge
         };
-        self.last_cells = mv.cells;
+        // A search's continuous turn leaves no straight before the next
+        // move's turn.
+        let turned = !self.fast_table && entry > 0;
+        self.last_cells = if turned { 0 } else { mv.cells };
     }
 
     pub(super) fn queue_straight(&mut self, um: u64, top: u16, end: u16, kind: Straight) {

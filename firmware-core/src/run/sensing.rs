@@ -573,8 +573,13 @@ impl Firmware<'_> {
         };
         // With `fast_ramp_corrections` also while a fast run's straight
         // accelerates, so that it may sprint without a cruise
-        // (docs/physics.md, "Corrections on the ramp").
-        let ramps = self.fast_table && self.cfg.fast_ramp_corrections;
+        // (docs/physics.md, "Corrections on the ramp"), and so in a
+        // sprinting search's straights, which never cruise.
+        let ramps = if self.fast_table {
+            self.cfg.fast_ramp_corrections
+        } else {
+            self.cfg.search_sprint_speed > 0
+        };
         // In a fast run, not while one motor has begun the next segment:
         // the correction would be counted against the straight begun, and
         // its count then cleared as the other motor begins it too (with

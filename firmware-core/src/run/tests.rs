@@ -1242,3 +1242,179 @@ fn the_fast_runs_are_guarded_once_the_side_receivers_miss_more_of_their_walls_th
         Err(FirmwareError::Geometry)
     ));
 }
+
+/// The `race` profile's search: straights sprinting toward 1000 steps/s
+/// between edges, lone turns at 500 steps/s on the 60 mm arc, staircase
+/// turns at 420 on the 50 mm arc, the search guarded at 5 %.
+const SPRINTING_SEARCH: Config = Config {
+    search_accel: 4370,
+    search_speed: 650,
+    search_sprint_speed: 1000,
+    search_turn_speed: 500,
+    turn_straight_um: 30_000,
+    search_stair_turn_speed: 420,
+    search_stair_turn_straight_um: 40_000,
+    search_clothoid_turns: true,
+    dropout_guard_permille: 50,
+    guarded_sprint_speed: 1000,
+    ..THESIS
+};
+
+/// A search firmware with the constants `cfg` at a cell edge, the move
+/// queued last a straight (`after_turn` false) or a continuous turn.
+fn at_a_search_edge(cfg: Config, tables: &Tables, after_turn: bool) -> Firmware<'_> {
+    let mut fw = corridor_firmware_of(cfg, tables);
+    fw.state = RunState::Search;
+    fw.place = Place::Edge;
+    fw.last_cells = if after_turn { 0 } else { 1 };
+    fw
+}
+
+/// The segments a search move queues from a cell edge, each as its
+/// straight's kind (`None`: an arc), and its left wheel's steps and
+/// profile.
+fn search_move_segments(
+    fw: &mut Firmware,
+    turn: Rel,
+) -> std::vec::Vec<(Option<Straight>, u32, Profile)> {
+    fw.queue_move(Move { turn, cells: 1 }, End::Cruise);
+    fw.queue.release();
+    let mut segs = std::vec::Vec::new();
+    while let Some(seg) = fw.queue.take(0) {
+        fw.queue.take(1);
+        segs.push((seg.straight, seg.legs[0].steps, seg.legs[0].profile));
+    }
+    segs
+}
+
+#[test]
+fn a_sprinting_searchs_straight_ramps_toward_its_sprint_and_ends_at_the_turn_speed() {
+    let tables = Tables::new(&SPRINTING_SEARCH);
+    let f = SPRINTING_SEARCH.timer_hz;
+    let (sprint, turn) = (
+        tables.search.index_for(f, 1000),
+        tables.search.index_for(f, 500),
+    );
+    let mut fw = at_a_search_edge(SPRINTING_SEARCH, &tables, false);
+    let segs = search_move_segments(&mut fw, Rel::Front);
+    assert_eq!(segs.len(), 1);
+    assert!(segs[0].0 == Some(Straight::ToEdge));
+    assert_eq!(
+        segs[0].2,
+        Profile::Ramp {
+            top: sprint,
+            end: turn
+        }
+    );
+    // Without the sprint the same straight cruises at the search speed.
+    let cruising = Config {
+        search_sprint_speed: 0,
+        ..SPRINTING_SEARCH
+    };
+    let tables = Tables::new(&cruising);
+    let mut fw = at_a_search_edge(cruising, &tables, false);
+    let top = tables.search.index_for(f, 650);
+    let segs = search_move_segments(&mut fw, Rel::Front);
+    assert_eq!(segs[0].2, Profile::Ramp { top, end: top });
+}
+
+#[test]
+fn a_sprinting_searchs_straight_passes_its_cruise_speed_halfway_along_the_cell() {
+    // Down the corridor: halfway through the second cell (the first
+    // decision at 115 steps, the cell 229 more) the wheels are past the
+    // 650 steps/s the search would cruise at, and slow again at its end.
+    let tables = Tables::new(&SPRINTING_SEARCH);
+    let cruise = tables
+        .search
+        .count(tables.search.index_for(SPRINTING_SEARCH.timer_hz, 650));
+    let walls = |_| codes(CORRIDOR);
+    let (fw, _) = drive(
+        corridor_firmware_of(SPRINTING_SEARCH, &tables),
+        |_| {},
+        walls,
+        |_, hw| hw.steps[0] >= 115 + 114,
+    );
+    let mid = fw.drives[0].counts_now(&tables.search);
+    assert!(
+        mid < cruise,
+        "{mid} counts a step at mid-cell, {cruise} at 650 steps/s"
+    );
+    let (fw, _) = drive(
+        corridor_firmware_of(SPRINTING_SEARCH, &tables),
+        |_| {},
+        walls,
+        |_, hw| hw.steps[0] >= 115 + 226,
+    );
+    let end = fw.drives[0].counts_now(&tables.search);
+    assert!(end > cruise, "{end} counts a step at the cell's end");
+}
+
+#[test]
+fn a_search_turn_right_after_a_turn_takes_the_staircase_arc_and_speed() {
+    let tables = Tables::new(&SPRINTING_SEARCH);
+    let f = SPRINTING_SEARCH.timer_hz;
+    let (turn, stair) = (
+        tables.search.index_for(f, 500),
+        tables.search.index_for(f, 420),
+    );
+    // The lead-in before the arc: its speed and length.
+    let lead_in = |after_turn| {
+        let mut fw = at_a_search_edge(SPRINTING_SEARCH, &tables, after_turn);
+        let segs = search_move_segments(&mut fw, Rel::Right);
+        assert_eq!(segs.len(), 3, "lead-in, arc, straight out");
+        assert!(segs[1].0.is_none());
+        (segs[0].2, segs[0].1, fw.last_cells)
+    };
+    let (lone, lone_steps, after_lone) = lead_in(false);
+    let (staircase, stair_steps, after_stair) = lead_in(true);
+    assert_eq!(
+        lone,
+        Profile::Ramp {
+            top: turn,
+            end: turn
+        }
+    );
+    assert_eq!(
+        staircase,
+        Profile::Ramp {
+            top: stair,
+            end: stair
+        }
+    );
+    // 40 mm of straight beside the 50 mm arc, 30 beside the 60 mm one,
+    // each less its clothoid's shortening: about 13 mm longer.
+    assert!(
+        (14..=20).contains(&(stair_steps - lone_steps)),
+        "{stair_steps} against {lone_steps}"
+    );
+    // Either way the next turn comes right after a turn.
+    assert_eq!((after_lone, after_stair), (0, 0));
+}
+
+#[test]
+fn the_search_stops_sprinting_once_its_side_receivers_miss_more_than_the_guard_allows() {
+    let tables = Tables::new(&SPRINTING_SEARCH);
+    let f = SPRINTING_SEARCH.timer_hz;
+    let stair = tables.search.index_for(f, 420);
+    // 5 % of 64 readings missed is within the guard, 5.05 % is not; fewer
+    // than SEARCH_GUARD_READS readings are not judged.
+    for (reads, missed, guarded) in [(64, 3, false), (64, 4, true), (63, 40, false)] {
+        let mut fw = at_a_search_edge(SPRINTING_SEARCH, &tables, false);
+        fw.wall_reads = (reads, missed);
+        fw.guard_search_against_dropouts();
+        assert_eq!(
+            fw.cfg.search_sprint_speed == 0,
+            guarded,
+            "{missed} of {reads}"
+        );
+        // Guarded, every turn is a staircase's.
+        let segs = search_move_segments(&mut fw, Rel::Right);
+        let lead_in_top = match segs[0].2 {
+            Profile::Ramp { top, .. } => top,
+            p => panic!("{p:?}"),
+        };
+        assert_eq!(lead_in_top == stair, guarded, "{missed} of {reads}");
+        // The fast runs are judged on their own, at their start.
+        assert!(!fw.receivers().guarded);
+    }
+}

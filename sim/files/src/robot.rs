@@ -159,6 +159,20 @@ pub struct FirmwareParams {
     /// Search speed into and in turns, steps/s: the outer wheel's in the
     /// thesis' turns, the centre's in clothoids (the lead-in slows to it).
     pub search_turn_speed: u32,
+    /// The search's sprint speed, steps/s (absent or 0: its straights
+    /// cruise at `search_speed`): each cell's straight ramps up toward it
+    /// from the edge and back down to `search_turn_speed` at the next.
+    #[serde(default)]
+    pub search_sprint_speed: u16,
+    /// Search speed into and in a continuous turn right after another (a
+    /// staircase's), steps/s (absent or 0: `search_turn_speed`; at most
+    /// that). A guarded search turns every turn so.
+    #[serde(default)]
+    pub search_stair_turn_speed: u16,
+    /// The straight before and after a staircase turn's arc in the search,
+    /// mm (absent: `turn_straight_mm`).
+    #[serde(default)]
+    pub search_stair_turn_straight_mm: Option<f64>,
     /// Fast-run acceleration, steps/s².
     pub fast_accel: u32,
     /// Fast-run top speed, steps/s.
@@ -300,6 +314,14 @@ impl Robot {
             search_accel: f.search_accel,
             search_speed: f.search_speed,
             search_turn_speed: f.search_turn_speed,
+            search_sprint_speed: f.search_sprint_speed,
+            search_stair_turn_speed: f.search_stair_turn_speed,
+            search_stair_turn_straight_um: (f
+                .search_stair_turn_straight_mm
+                .unwrap_or(0.0)
+                .clamp(0.0, 40.0)
+                * 1000.0)
+                .round() as u16,
             fast_accel: f.fast_accel,
             fast_top_speed: f.fast_top_speed,
             fast_sprint_speed: f.fast_sprint_speed,
@@ -308,10 +330,12 @@ impl Robot {
             pivot_speed: f.pivot_speed,
             turn_straight_um: straight_um(false),
             fast_turn_straight_um: straight_um(true),
-            turn_inset_um: (f.turn_inset_mm * 1000.0).round() as i32,
-            turn_lag_um: (f.turn_lag_mm * 1000.0).round() as u32,
-            fast_turn_inset_um: (f.fast_turn_inset_mm * 1000.0).round() as i32,
-            fast_turn_lag_um: (f.fast_turn_lag_mm * 1000.0).round() as u32,
+            // Checked to ±10 and 0–20 mm (`check_profile`): µm in an
+            // i16 and a u16.
+            turn_inset_um: (f.turn_inset_mm * 1000.0).round() as i16,
+            turn_lag_um: (f.turn_lag_mm * 1000.0).round() as u16,
+            fast_turn_inset_um: (f.fast_turn_inset_mm * 1000.0).round() as i16,
+            fast_turn_lag_um: (f.fast_turn_lag_mm * 1000.0).round() as u16,
             search_clothoid_turns: f.search_clothoid_turns,
             fast_clothoid_turns: f.fast_clothoid_turns,
             search_continuous_turns: f.search_continuous_turns,
@@ -528,12 +552,28 @@ impl Robot {
         if f.fast_sprint_speed < f.fast_top_speed {
             return Err(("fast_sprint_speed", "at least fast_top_speed".into()));
         }
+        if f.search_sprint_speed > 0 && (f.search_sprint_speed as u32) < f.search_turn_speed {
+            return Err((
+                "search_sprint_speed",
+                "0 or at least search_turn_speed".into(),
+            ));
+        }
+        if f.search_stair_turn_speed as u32 > f.search_turn_speed {
+            return Err((
+                "search_stair_turn_speed",
+                "at most search_turn_speed".into(),
+            ));
+        }
         if self.track_mm >= 180.0 {
             return Err(("track_mm", "a track narrower than a cell".into()));
         }
         for (name, v) in [
             ("turn_straight_mm", f.turn_straight(false)),
             ("fast_turn_straight_mm", f.turn_straight(true)),
+            (
+                "search_stair_turn_straight_mm",
+                f.search_stair_turn_straight_mm.unwrap_or(0.0),
+            ),
         ] {
             if !(0.0..=40.0).contains(&v) || self.track_mm / 2.0 + v >= 90.0 {
                 return Err((

@@ -402,14 +402,19 @@ pub fn overdrive(robot: &Robot, beta: f64, rate: f64) -> StepTrain {
 }
 
 /// Profile `name`'s search and fast-run ramps (its own tables): up, ten
-/// cells at speed (a fast run's at its sprint speed), down.
+/// cells at speed (a search's at its sprint speed if it sprints, a fast
+/// run's at its sprint speed), down.
 pub fn firmware_ramps(robot: &Robot, name: &str, profile: &FirmwareParams) -> Vec<StepTrain> {
     let cfg = robot.firmware_config(profile, 180, 12.0, 1, 900.0);
     let f = cfg.timer_hz as f64;
     let tables = firmware_core::Tables::new(&cfg);
     let cell_steps = (0.18 / robot.step_m()) as u32;
     [
-        ("search", &tables.search, cfg.search_speed),
+        (
+            "search",
+            &tables.search,
+            cfg.search_speed.max(cfg.search_sprint_speed as u32),
+        ),
         ("fast run", &tables.fast, cfg.fast_sprint_speed),
     ]
     .into_iter()
