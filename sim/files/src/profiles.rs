@@ -63,14 +63,53 @@ impl<'de> Deserialize<'de> for Profiles {
 /// [`FirmwareParams`]; an error begins "profile `NAME`:" (the robot
 /// reader finds that profile's line by it).
 fn resolve(written: &BTreeMap<String, ron::Value>) -> Result<Profiles, String> {
-    written
-        .keys()
+    // A base that is not a profile is named at the profile that names it,
+    // not at one built on that profile.
+    for (name, profile) in written {
+        if let ron::Value::Map(map) = profile
+            && let Some(ron::Value::String(base)) = map.get(&ron::Value::String(BASE.into()))
+            && !written.contains_key(base)
+        {
+            let names: Vec<&str> = written.keys().map(String::as_str).collect();
+            return Err(format!(
+                "profile `{name}`: its base `{base}` is not a profile here (expected one of {})",
+                names.join(", ")
+            ));
+        }
+    }
+    // Bases before the profiles built on them: an error in a base's own
+    // fields is named at the base.
+    let mut names: Vec<&String> = written.keys().collect();
+    names.sort_by_key(|name| bases_of(written, name));
+    names
+        .into_iter()
         .map(|name| {
             let fields = fields_of(written, name, 0)?;
             Ok((name.clone(), parse(name, &fields)?))
         })
         .collect::<Result<BTreeMap<_, _>, String>>()
         .map(Profiles)
+}
+
+/// How many bases profile `name` is built on (at most as many as there
+/// are profiles, where bases lead back).
+fn bases_of(written: &BTreeMap<String, ron::Value>, name: &str) -> usize {
+    let key = ron::Value::String(BASE.into());
+    let mut at = name;
+    let mut n = 0;
+    while n < written.len() {
+        match written.get(at) {
+            Some(ron::Value::Map(map)) => match map.get(&key) {
+                Some(ron::Value::String(base)) => {
+                    at = base;
+                    n += 1;
+                }
+                _ => break,
+            },
+            _ => break,
+        }
+    }
+    n
 }
 
 /// The fields of profile `name`, its bases' first, as (field, RON text);
@@ -93,13 +132,6 @@ fn fields_of(
             let ron::Value::String(base) = value else {
                 return Err(err("expected `base` to name a profile, as a string".into()));
             };
-            if !written.contains_key(base) {
-                let names: Vec<&str> = written.keys().map(String::as_str).collect();
-                return Err(err(format!(
-                    "its base `{base}` is not a profile here (expected one of {})",
-                    names.join(", ")
-                )));
-            }
             if depth >= written.len() {
                 return Err(err(format!(
                     "its bases lead back to it (`{base}` …): expected a chain of bases that ends"
