@@ -566,12 +566,30 @@ fn a_touch_reaches_the_mouse_as_was_reset_and_it_starts_over() {
 
 #[test]
 fn the_flood_fill_mouse_drives_the_physical_robot_cleanly_through_classic_mazes() {
+    flood_fill_mouse_on_the_robot(None);
+}
+
+#[test]
+fn the_race_profile_reads_no_wall_that_is_not_there_for_the_flood_fill_mouse() {
+    // With corrections on its turns' lead-ins, `race`'s staircases
+    // drifted and the mouse read two walls that are not there.
+    let scene = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenes/race.ron");
+    flood_fill_mouse_on_the_robot(Some(scene.to_str().expect("utf-8")));
+}
+
+/// The flood-fill mouse on the physical robot (the built-in scene, or
+/// `scene`) through every tenth classic maze: clean in 95 %, every wall
+/// answer it was given right.
+fn flood_fill_mouse_on_the_robot(scene: Option<&str>) {
     let Some(mazes) = every("classic", 10) else {
         return;
     };
     let mazes: Vec<PathBuf> = mazes.into_iter().filter(|m| mms_solvable(m)).collect();
     let ff = flood_fill_mouse();
     let mut all = vec!["mms", "--physics"];
+    if let Some(scene) = scene {
+        all.extend(["--scene", scene]);
+    }
     all.extend(paths(&mazes));
     all.extend(["--jobs", "2", "--", &ff]);
     let o = mousetwin(&all);

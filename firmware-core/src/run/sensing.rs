@@ -573,12 +573,17 @@ impl Firmware<'_> {
         };
         // With `fast_ramp_corrections` also while a fast run's straight
         // accelerates, so that it may sprint without a cruise
-        // (docs/physics.md, "Corrections on the ramp"), and so in a
-        // sprinting search's straights, which never cruise.
+        // (docs/physics.md, "Corrections on the ramp"), and so on a
+        // sprinting search's straights to the edge, which never cruise
+        // (not on its turns' lead-ins, which brake from a lone turn's
+        // speed to a staircase's: corrected there, the mms flood-fill
+        // mouse's staircases drifted 25 mm and it read walls that are not
+        // there).
         let ramps = if self.fast_table {
             self.cfg.fast_ramp_corrections
         } else {
             self.cfg.search_sprint_speed > 0
+                && self.current[m].is_some_and(|s| s.is(Straight::ToEdge))
         };
         // In a fast run, not while one motor has begun the next segment:
         // the correction would be counted against the straight begun, and
