@@ -26,9 +26,10 @@ pub struct Config {
     pub search_turn_speed: u32,
     /// The search's straights sprint (0: they cruise at
     /// [`Config::search_speed`]): a cell's straight from edge to edge
-    /// ramps up toward this speed, steps/s, and back down to
-    /// [`Config::search_turn_speed`] at the next edge, where the next
-    /// cell may turn; the posture corrects on the ramp.
+    /// (on the way home, a move's straight) ramps up toward this speed,
+    /// steps/s, and back down to [`Config::search_turn_speed`] at the next
+    /// edge, where the next cell may turn; the posture corrects on the
+    /// ramp.
     pub search_sprint_speed: u16,
     /// Search speed into and in a continuous turn right after another (a
     /// staircase's), steps/s (0: [`Config::search_turn_speed`]; at most

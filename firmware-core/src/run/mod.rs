@@ -163,7 +163,8 @@ pub struct Firmware<'t> {
     diagonals: [sensing::Diagonal; 2],
     decide_now: bool,
     next_move: Option<Move>,
-    /// Cells of the move queued last: the straight before the next turn.
+    /// Cells of the move queued last: the straight before the next turn
+    /// (outside fast runs less a continuous turn's own cell).
     last_cells: u8,
     since_correction: u16,
     half_steps_owed: u8,

@@ -51,7 +51,7 @@ impl Firmware<'_> {
     fn turn_speed(&self, before: u8, after: u8) -> u16 {
         if self.fast_table && before.min(after) <= 1 {
             self.idx.fast_stair_turn
-        } else if !self.fast_table && before == 0 {
+        } else if self.search_staircase(before) {
             let speed = self.cfg.stair_turn_speed();
             self.tables.search.index_for(self.cfg.timer_hz, speed)
         } else {
@@ -82,6 +82,12 @@ impl Firmware<'_> {
         };
         let fits = (steps - cruise + entry as i64 + end as i64) / 2;
         top.max(fits.clamp(0, self.idx.fast_sprint as i64) as u16)
+    }
+
+    /// Whether the search's next turn, with `before` cells of straight
+    /// before it, is a staircase's (it comes right after a turn).
+    fn search_staircase(&self, before: u8) -> bool {
+        !self.fast_table && before == 0
     }
 
     /// The turn calibration (inset, lag) of the current run's turn speed,
@@ -145,7 +151,7 @@ impl Firmware<'_> {
                 let speed = self.turn_speed(self.last_cells, mv.cells);
                 entry = speed;
                 let (inset, lag) = self.turn_calibration();
-                let cfg = if !self.fast_table && self.last_cells == 0 {
+                let cfg = if self.search_staircase(self.last_cells) {
                     self.cfg.stair_turns()
                 } else {
                     self.cfg
@@ -226,10 +232,11 @@ impl Firmware<'_> {
         } else {
             Place::Edge
         };
-        // A search's continuous turn leaves no straight before the next
-        // move's turn.
+        // Outside fast runs a continuous turn's own cell is no straight
+        // before the next move's turn (a search's one-cell turn leaves
+        // none).
         let turned = !self.fast_table && entry > 0;
-        self.last_cells = if turned { 0 } else { mv.cells };
+        self.last_cells = mv.cells.saturating_sub(turned as u8);
     }
 
     pub(super) fn queue_straight(&mut self, um: u64, top: u16, end: u16, kind: Straight) {

@@ -1418,3 +1418,30 @@ fn the_search_stops_sprinting_once_its_side_receivers_miss_more_than_the_guard_a
         assert!(!fw.receivers().guarded);
     }
 }
+
+#[test]
+fn a_turn_with_straight_cells_after_it_leaves_no_staircase_for_the_next() {
+    // On the way home a move is a turn and the cells after it: the next
+    // turn has those cells (less the turn's own) of straight before it.
+    let tables = Tables::new(&SPRINTING_SEARCH);
+    let mut fw = at_a_search_edge(SPRINTING_SEARCH, &tables, false);
+    fw.state = RunState::Returning;
+    fw.queue_move(
+        Move {
+            turn: Rel::Right,
+            cells: 3,
+        },
+        End::Cruise,
+    );
+    assert_eq!(fw.last_cells, 2);
+    let turn = tables.search.index_for(SPRINTING_SEARCH.timer_hz, 500);
+    fw.queue.clear();
+    let segs = search_move_segments(&mut fw, Rel::Left);
+    assert_eq!(
+        segs[0].2,
+        Profile::Ramp {
+            top: turn,
+            end: turn
+        }
+    );
+}
