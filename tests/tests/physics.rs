@@ -211,6 +211,32 @@ fn a_search_correction_costs_the_body_the_half_step_the_firmware_counts() {
 }
 
 #[test]
+fn a_sprinting_search_keeps_its_count_where_the_grip_margin_would_not() {
+    // Each cell of `race`'s search ramps from its turn speed toward its
+    // sprint and back. At the grip margin's 4370 steps/s² the tyres slide
+    // more while it accelerates than while it brakes, and the mouse falls
+    // behind its steps by more than a millimetre a cell: eleven cells of a
+    // corridor without posts put it past a post fix's 15 mm
+    // (docs/physics.md, "A sprint's ramps slide the tyres"). At the
+    // profile's own acceleration it keeps its count.
+    let r = robot();
+    let race = &r.profiles["race"];
+    let own = physics_checks::sprint_drift(&r, race).expect("race sprints");
+    assert!(
+        own.behind_mm_per_cell.abs() < physics_checks::SPRINT_DRIFT_MOST_MM,
+        "{own:?}"
+    );
+    let at_margin = FirmwareParams {
+        search_accel: 4370,
+        ..race.clone()
+    };
+    let fast = physics_checks::sprint_drift(&r, &at_margin).expect("sprints");
+    assert!(fast.behind_mm_per_cell > 1.0, "{fast:?}");
+    // A search that cruises is not driven so.
+    assert!(physics_checks::sprint_drift(&r, &r.profiles["sprint-search"]).is_none());
+}
+
+#[test]
 fn the_whole_validation_passes_on_the_default_robot() {
     let r = robot();
     let v = physics_checks::validate(&r);

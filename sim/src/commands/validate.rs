@@ -7,7 +7,9 @@ use anyhow::Result;
 use mousetwin::physics::mouse::ROTOR_DT;
 use mousetwin::robot::Robot;
 use mousetwin::scene;
-use mousetwin::study::physics_checks::{self, TurnOf, Validation};
+use mousetwin::study::physics_checks::{
+    self, SPRINT_DRIFT_CELLS, SPRINT_DRIFT_MOST_MM, TurnOf, Validation,
+};
 
 /// Check a robot's physics against first principles (turn radius, lateral
 /// and longitudinal slip, lost steps).
@@ -174,6 +176,12 @@ fn print_checks(robot: &Robot, v: &Validation, failures: &[String]) {
             fine.damping_ratio,
             fine.half_period_ms,
             fine.overshoot_deg
+        );
+    }
+    for (name, d) in &v.sprints {
+        println!(
+            "10. sprint drift, {name} profile: {SPRINT_DRIFT_CELLS} cells each ramping at {} steps/s² from {} toward {} steps/s and back end {:.2} mm a cell behind their steps (at most {SPRINT_DRIFT_MOST_MM}), the tyres sliding {:.1} mm",
+            d.accel, d.turn_steps_s, d.sprint_steps_s, d.behind_mm_per_cell, d.slid_mm
         );
     }
     for f in failures {

@@ -24,7 +24,7 @@
 //!    `π·√(I / (2·(b/2)²·k))`, `k` the tyre's stiffness in series with the
 //!    motor's (`teeth · pull-out torque / r²` at the rim).
 
-use firmware_core::motion::motor::Counts;
+use firmware_core::motion::motor::{Counts, Leg, Profile};
 use firmware_core::{AccelTable, Motor, Rel, Tables};
 use serde::Serialize;
 
@@ -656,6 +656,8 @@ pub struct Validation {
     pub ringing_fine: Vec<(String, YawRinging)>,
     /// What each profile's search corrections cost the body.
     pub corrections: Vec<(String, CorrectionCost)>,
+    /// How far each sprinting search falls behind its steps.
+    pub sprints: Vec<(String, SprintDrift)>,
 }
 
 /// How the body rings in yaw after one wheel falls a step behind.
@@ -945,6 +947,103 @@ pub fn correction_cost(robot: &Robot, f: &FirmwareParams) -> CorrectionCost {
     }
 }
 
+/// How far a sprinting search falls behind its steps on the open floor
+/// (docs/physics.md, "A sprint's ramps slide the tyres").
+#[derive(Clone, Debug, Serialize)]
+pub struct SprintDrift {
+    /// The turn speed each cell's sprint starts and ends at, steps/s.
+    pub turn_steps_s: u32,
+    /// The sprint speed each cell ramps toward, steps/s.
+    pub sprint_steps_s: u32,
+    /// The search's acceleration the ramps take, steps/s².
+    pub accel: u32,
+    /// How far behind its steps the body ended, per cell, mm (negative:
+    /// ahead).
+    pub behind_mm_per_cell: f64,
+    /// How far both tyres slid over the cells, mm.
+    pub slid_mm: f64,
+}
+
+/// Cells driven in [`sprint_drift`].
+pub const SPRINT_DRIFT_CELLS: u32 = 10;
+
+/// The most a sprinting search's cell may end behind (or ahead of) its
+/// steps, mm: 15 cells of corridor with no post to fix the count (the
+/// longest a 16 × 16 maze has) then stay within half the 15 mm that a
+/// post's fix may move the edge.
+pub const SPRINT_DRIFT_MOST_MM: f64 = 0.5;
+
+/// A profile's sprinting search on the open floor: up to its turn speed
+/// and a cell at it, then [`SPRINT_DRIFT_CELLS`] cells each ramping from
+/// the turn speed toward the sprint speed and back (the firmware's own
+/// legs and timer counts), and a cell at the turn speed again. The body's
+/// travel from the first cell's end to the last's, both cruising at the
+/// turn speed (the tyres' spring as loaded), is set against the steps
+/// counted.
+/// None for a profile whose search does not sprint.
+pub fn sprint_drift(robot: &Robot, f: &FirmwareParams) -> Option<SprintDrift> {
+    if f.search_sprint_speed == 0 {
+        return None;
+    }
+    let cfg = robot.firmware_config(f, 180, 12.0, 1, 900.0);
+    let tables = Tables::new(&cfg);
+    let table = &tables.search;
+    let entry = table.index_for(cfg.timer_hz, cfg.search_turn_speed);
+    let top = table.index_for(cfg.timer_hz, f.search_sprint_speed as u32);
+    let hz = cfg.timer_hz as f64;
+    let step = robot.step_m();
+    let cell_steps = (0.18 / step).round() as u32;
+    // Up from rest at the search's acceleration to the entry's speed.
+    let beta = cfg.search_accel as f64;
+    let rate = hz / table.count(entry) as f64;
+    let mut train = Vec::new();
+    let mut t = 0.0;
+    for n in 1..=(rate * rate / (2.0 * beta)) as usize {
+        t = (2.0 * n as f64 / beta).sqrt();
+        train.push(t);
+    }
+    let leg = |steps: u32, top: u16| Leg {
+        steps,
+        forward: true,
+        profile: Profile::Ramp { top, end: entry },
+    };
+    let mut counts = Counts::at_speed(table, table, entry);
+    let mut first_cell_end = (0.0, 0);
+    let legs = std::iter::once(leg(cell_steps, entry))
+        .chain((0..SPRINT_DRIFT_CELLS).map(|_| leg(cell_steps, top)))
+        .chain(std::iter::once(leg(cell_steps, entry)));
+    for (k, l) in legs.enumerate() {
+        for c in counts.leg(l) {
+            t += c as f64 / hz;
+            train.push(t);
+        }
+        if k == 0 {
+            first_cell_end = (t, train.len());
+        }
+    }
+    let (end, pulses) = (t, train.len());
+    let both = |v: &Vec<f64>| Box::new(v.clone().into_iter()) as Train;
+    let mut rig = Rig::new(robot, both(&train), both(&train));
+    let (mut from_x, mut slid) = (None, 0.0);
+    while rig.t < end - 1e-9 {
+        let sample = rig.step();
+        match from_x {
+            None if rig.t >= first_cell_end.0 => from_x = Some(rig.mouse.pose().x),
+            Some(_) => slid += sample.slid[0] + sample.slid[1],
+            None => {}
+        }
+    }
+    let travelled = rig.mouse.pose().x - from_x.unwrap_or(0.0);
+    let counted = (pulses - first_cell_end.1) as f64 * step;
+    Some(SprintDrift {
+        turn_steps_s: cfg.search_turn_speed,
+        sprint_steps_s: f.search_sprint_speed as u32,
+        accel: cfg.search_accel,
+        behind_mm_per_cell: (counted - travelled) * 1000.0 / SPRINT_DRIFT_CELLS as f64,
+        slid_mm: slid * 1000.0,
+    })
+}
+
 /// How much of the robot's limits a profile's motion uses.
 #[derive(Clone, Debug, Serialize)]
 pub struct ProfileLimits {
@@ -1111,6 +1210,14 @@ impl Validation {
                 ));
             }
         }
+        for (name, d) in &self.sprints {
+            if d.behind_mm_per_cell.is_nan() || d.behind_mm_per_cell.abs() > SPRINT_DRIFT_MOST_MM {
+                out.push(format!(
+                    "{name} profile: a sprinting search's cell ends {:.2} mm behind its steps, not within {SPRINT_DRIFT_MOST_MM} mm",
+                    d.behind_mm_per_cell
+                ));
+            }
+        }
         out
     }
 }
@@ -1162,6 +1269,11 @@ pub fn validate(robot: &Robot) -> Validation {
             .profiles
             .iter()
             .map(|(name, p)| (name.clone(), correction_cost(robot, p)))
+            .collect(),
+        sprints: robot
+            .profiles
+            .iter()
+            .filter_map(|(name, p)| Some((name.clone(), sprint_drift(robot, p)?)))
             .collect(),
     }
 }
