@@ -63,7 +63,10 @@ const AGREE_UM: i64 = 8_000;
 pub(super) const STEER_MOST: i8 = 5;
 
 /// Left wheel steps of straight at speed (a cell and a half) over which a
-/// diagonal that reads "close" in every steady read is taken to be stuck.
+/// diagonal that reads "close" in every steady read is taken to be stuck
+/// (the arcs between the straights not counted, and not breaking the run:
+/// a sprinting search's straights between its turns are shorter than
+/// this).
 /// It reads close only with the mouse 8 mm or more off its line toward
 /// that wall (97.6 mm to the wall's face along the beam on the line,
 /// against its 86.3 mm), or with a front wall near; over the classic
@@ -93,9 +96,13 @@ const AGAINST_MISSED_PERMILLE: u32 = 20;
 /// What the posture knows of one diagonal receiver's health.
 #[derive(Clone, Copy, Default)]
 pub(super) struct Diagonal {
-    /// The odometer where it began reading "close" without a break on
-    /// this straight at speed.
-    close_from: Option<u32>,
+    /// The odometer at its last steady read on a straight at speed, if
+    /// it read "close" there.
+    close_at: Option<u32>,
+    /// Steps of straight at speed over which it has read "close" in
+    /// every steady read since it last read otherwise (the arcs and
+    /// pivots between straights not counted).
+    close_steps: u16,
     /// Reads in a row, of those with its side's wall far, it read close
     /// ([`DIAGONAL_AGAINST`]).
     against: u8,
@@ -390,9 +397,10 @@ impl Firmware<'_> {
         // are half a cell, without posture as the thesis drove them).
         let stop = self.fast_table && self.both(|s| s.is(Straight::Stop));
         if !stop && !self.both(|s| s.at_speed()) {
-            // A run of "close" is counted on one straight at speed.
+            // A run of "close" is counted on straights at speed: an arc's
+            // or a pivot's steps do not count toward it.
             for d in &mut self.diagonals {
-                d.close_from = None;
+                d.close_at = None;
             }
             return;
         }
@@ -479,7 +487,7 @@ impl Firmware<'_> {
 
     /// `steady` with a diagonal found stuck read as never close. A
     /// diagonal is found stuck when it reads "close" in every steady read
-    /// over [`DIAGONAL_STUCK_STEPS`] of a search's straight, or when it
+    /// over [`DIAGONAL_STUCK_STEPS`] of a search's straights, or when it
     /// reads close against its side receiver ([`DIAGONAL_AGAINST`]; only
     /// where no front wall is near, `front_clear`, as the diagonals see
     /// it there): believed, a stuck one rode the mouse 8 mm off its line,
@@ -496,10 +504,14 @@ impl Firmware<'_> {
             let d = &mut self.diagonals[k];
             let close = steady[sensor] & DIAG_CLOSE != 0;
             if !close || self.fast_table {
-                d.close_from = None;
+                (d.close_at, d.close_steps) = (None, 0);
             } else {
-                let from = *d.close_from.get_or_insert(self.odometer);
-                d.stuck |= self.odometer.wrapping_sub(from) > DIAGONAL_STUCK_STEPS;
+                if let Some(at) = d.close_at {
+                    let moved = self.odometer.wrapping_sub(at).min(u16::MAX as u32) as u16;
+                    d.close_steps = d.close_steps.saturating_add(moved);
+                }
+                d.close_at = Some(self.odometer);
+                d.stuck |= d.close_steps as u32 > DIAGONAL_STUCK_STEPS;
             }
             if sides_sure && front_clear && steady[side] == SIDE_FAR {
                 d.against = if close {
