@@ -452,7 +452,7 @@ fn sweep_runs_each_value_and_plots_fast_time_against_it() {
     let o = mousetwin(&[
         "sweep",
         "--set",
-        "robot.profiles.sprint-search.fast_sprint_speed=1000,1950",
+        "robot.profiles.race.fast_sprint_speed=1000,1950",
         "--plot",
         plot.to_str().unwrap(),
     ]);
@@ -465,7 +465,7 @@ fn sweep_runs_each_value_and_plots_fast_time_against_it() {
     let fast = |speed: &str| {
         let l = lines
             .iter()
-            .find(|l| l["params"]["robot.profiles.sprint-search.fast_sprint_speed"] == speed)
+            .find(|l| l["params"]["robot.profiles.race.fast_sprint_speed"] == speed)
             .unwrap();
         assert_eq!(l["clean"], true, "{l}");
         l["runs"].as_array().unwrap().last().unwrap()["time_s"]
@@ -473,7 +473,7 @@ fn sweep_runs_each_value_and_plots_fast_time_against_it() {
             .unwrap()
     };
     // Slower sprints make a slower fast run on the same path (the default
-    // scene's: 7.94 s against 6.99 s).
+    // scene.s: 7.97 s against 6.99 s).
     assert!(
         fast("1000") > fast("1950") + 0.3,
         "{} {}",

@@ -573,7 +573,7 @@ fn the_flood_fill_mouse_drives_the_physical_robot_cleanly_through_classic_mazes(
 fn the_race_profile_reads_no_wall_that_is_not_there_for_the_flood_fill_mouse() {
     // With corrections on its turns' lead-ins, `race`'s staircases
     // drifted and the mouse read two walls that are not there.
-    let scene = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenes/race.ron");
+    let scene = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenes/default.ron");
     flood_fill_mouse_on_the_robot(Some(scene.to_str().expect("utf-8")));
 }
 

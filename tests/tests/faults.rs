@@ -202,7 +202,11 @@ fn a_diagonal_receiver_stuck_on_never_puts_the_mouse_into_a_wall() {
     // straight is that long: three of these four searches ended stuck or
     // lost. Now a diagonal that reads close while its side's wall reads
     // far (the mouse cannot be both) is found stuck too: clean, the map
-    // right, on both diagonals (docs/faults.md).
+    // right, on both diagonals (docs/faults.md). The sprinting search
+    // (`race`) has no cell and a half of straight between its turns, and
+    // the run of "close" reads used to end at every arc: stuck on from
+    // 20 s, U4 steered each short straight until the search ended stuck
+    // (seed 1). Now an arc pauses the run instead.
     for sensor in ["U2", "U4"] {
         let reports = over_seeds(&with(stuck(sensor, true, 20.0), 0), &[2013, 1, 2, 3]);
         for r in &reports {
@@ -235,7 +239,7 @@ fn steps_dropped_for_a_whole_cell_are_seen_by_the_twin_and_often_by_the_firmware
     // or stuck); and in some it did.
     let mut noticed = 0;
     // (Moments of the default scene's search, which takes it to the goal
-    // by 18.7 s and home by 40.8 s.)
+    // by 17.0 s, and home for the fast run, which sets off at 37.4 s.)
     for at_s in [5.0, 10.0, 15.0, 22.0, 30.0, 35.0] {
         let r = run(dropped_at(at_s, "both", 229), 0);
         // (A run that ends first has fewer pulses left to drop.)
@@ -443,15 +447,15 @@ fn one_burst_in_five_lost_on_a_corridor_without_posts_leaves_the_search_clean() 
 
 #[test]
 fn the_sprint_fast_runs_are_guarded_when_the_side_receivers_drop_out() {
-    // The default scene's `sprint-search` profile has the `sprint`
-    // profile's fast runs: they correct on the ramp and sprint to
+    // The default scene's `race` profile has the `sprint` profile's
+    // fast runs: they correct on the ramp and sprint to
     // 1950 steps/s; at 20 % dropouts its posture misses what it needs at
     // that speed. Its firmware counts the side receivers' readings of the
     // walls its search found: healthy, it misses none and sprints; at
     // 20 % it misses a fifth of them and drives its fast run as the
     // `fast` profile does, sprinting no faster than 1400 steps/s.
     let healthy = scene::builtin();
-    assert_eq!(healthy.scene.profile, "sprint-search");
+    assert_eq!(healthy.scene.profile, "race");
     let mut dropping = healthy.clone();
     dropping.scene.faults.ir_dropout = 0.2;
     let logged = |loaded: &Loaded| {

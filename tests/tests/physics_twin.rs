@@ -105,17 +105,17 @@ fn the_sprint_profile_sprints_its_straights_cleanly_inside_the_grip_margin() {
 
 #[test]
 fn the_sprint_search_profile_searches_faster_in_clothoids_and_stays_clean() {
-    // The default scene's `sprint-search` profile: the search in
-    // clothoids at 420 steps/s on 50 mm arcs and straights at 650.
-    // Against `scenes/sprint.ron` (the same fast runs; the thesis' turn
-    // at 300, straights at 400): the same 42 cells to the goal in much
-    // less time, the fast run on the plan, every turn clear of the walls,
-    // inside the margin.
-    let quick = scene::builtin();
+    // `scenes/sprint-search.ron` (the default in sessions 25 to 28): the
+    // search in clothoids at 420 steps/s on 50 mm arcs and straights at
+    // 650. Against `scenes/sprint.ron` (the same fast runs; the thesis'
+    // turn at 300, straights at 400): the same 42 cells to the goal in
+    // much less time, the fast run on the plan, every turn clear of the
+    // walls, inside the margin.
+    let root = mousetwin_tests::repo_root();
+    let quick = scene::load(&root.join("scenes/sprint-search.ron")).unwrap();
     assert_eq!(quick.scene.profile, "sprint-search");
-    let path = mousetwin_tests::repo_root().join("scenes/sprint.ron");
     let (a, b) = (
-        twin::run(&scene::load(&path).unwrap()).unwrap(),
+        twin::run(&scene::load(&root.join("scenes/sprint.ron")).unwrap()).unwrap(),
         twin::run(&quick).unwrap(),
     );
     assert!(b.clean(), "{:?}", b.failure);
@@ -127,6 +127,35 @@ fn the_sprint_search_profile_searches_faster_in_clothoids_and_stays_clean() {
     assert!(speed(sb) > 0.4, "{} m/s", speed(sb));
     assert!(speed(sa) < 0.3, "{} m/s", speed(sa));
     assert!(b.peak_lateral_mu_g < quick.robot.grip_margin);
+    assert_eq!(b.mcu.stalls, 0);
+}
+
+#[test]
+fn the_default_race_profile_sprints_its_search_and_keeps_its_place() {
+    // The default scene's `race` profile: each straight cell of the
+    // search ramps toward 1000 steps/s between edges, its lone turns take
+    // the 60 mm arc at 500. Against `scenes/sprint-search.ron` (the same
+    // fast runs, a cruising search): the same 42 cells to the goal at
+    // least a tenth faster, clean, inside the margin, never lost.
+    let race = scene::builtin();
+    assert_eq!(race.scene.profile, "race");
+    let root = mousetwin_tests::repo_root();
+    let cruise = scene::load(&root.join("scenes/sprint-search.ron")).unwrap();
+    let (a, b) = (twin::run(&cruise).unwrap(), twin::run(&race).unwrap());
+    assert!(b.clean(), "{:?}", b.failure);
+    assert_eq!(b.fast_path_followed, Some(true));
+    let (sa, sb) = (&a.runs[0], &b.runs[0]);
+    assert_eq!((sa.kind, sb.kind), ("search", "search"));
+    assert_eq!(sb.cells, sa.cells);
+    let speed = |r: &twin::RunReport| r.cells as f64 * 0.18 / r.time_s;
+    assert!(
+        speed(sb) > 1.1 * speed(sa),
+        "{} against {} m/s",
+        speed(sb),
+        speed(sa)
+    );
+    assert!(b.peak_lateral_mu_g < race.robot.grip_margin);
+    assert_eq!(b.mislocalised_s, None);
     assert_eq!(b.mcu.stalls, 0);
 }
 
@@ -273,7 +302,7 @@ fn a_half_size_search_decides_in_time_at_the_default_profiles_speed() {
     };
     let mut loaded = scene::builtin();
     loaded.maze = mazefile::read(&dir.join("japan2024hef.txt")).unwrap();
-    assert_eq!(loaded.scene.profile, "sprint-search");
+    assert_eq!(loaded.scene.profile, "race");
     let r = twin::run(&loaded).unwrap();
     assert_eq!(r.mcu.stalls, 0, "{:?}", r.mcu);
     assert!(

@@ -170,7 +170,7 @@ fn a_profile_the_robot_does_not_have_is_named_with_its_line_and_the_profiles() {
         include_str!("../../scenes/mazes/twin-2013.txt"),
     )
     .unwrap();
-    let text = SCENE.replace("profile: \"sprint-search\",", "profile: \"warp\",");
+    let text = SCENE.replace("profile: \"race\",", "profile: \"warp\",");
     assert!(text.contains("warp"));
     std::fs::write(dir.join("s.ron"), &text).unwrap();
     let e = scene::load(&dir.join("s.ron")).unwrap_err().to_string();
