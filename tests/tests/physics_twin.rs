@@ -103,6 +103,23 @@ fn the_sprint_profile_sprints_its_straights_cleanly_inside_the_grip_margin() {
     assert!(b.peak_lateral_mu_g < sprint.robot.grip_margin);
 }
 
+/// `quick` and `slow` both searched, `quick` checked: clean, its fast run
+/// on the plan, the same cells to the goal as `slow`, inside the grip
+/// margin, no stall. Their search speeds, m/s (slow, quick).
+fn search_speeds(slow: &scene::Loaded, quick: &scene::Loaded) -> (f64, f64) {
+    let (a, b) = (twin::run(slow).unwrap(), twin::run(quick).unwrap());
+    assert!(b.clean(), "{:?}", b.failure);
+    assert_eq!(b.fast_path_followed, Some(true));
+    let (sa, sb) = (&a.runs[0], &b.runs[0]);
+    assert_eq!((sa.kind, sb.kind), ("search", "search"));
+    assert_eq!(sb.cells, sa.cells);
+    assert!(b.peak_lateral_mu_g < quick.robot.grip_margin);
+    assert_eq!(b.mcu.stalls, 0);
+    assert_eq!(b.mislocalised_s, None);
+    let speed = |r: &twin::RunReport| r.cells as f64 * 0.18 / r.time_s;
+    (speed(sa), speed(sb))
+}
+
 #[test]
 fn the_sprint_search_profile_searches_faster_in_clothoids_and_stays_clean() {
     // `scenes/sprint-search.ron` (the default in sessions 25 to 28): the
@@ -114,20 +131,10 @@ fn the_sprint_search_profile_searches_faster_in_clothoids_and_stays_clean() {
     let root = mousetwin_tests::repo_root();
     let quick = scene::load(&root.join("scenes/sprint-search.ron")).unwrap();
     assert_eq!(quick.scene.profile, "sprint-search");
-    let (a, b) = (
-        twin::run(&scene::load(&root.join("scenes/sprint.ron")).unwrap()).unwrap(),
-        twin::run(&quick).unwrap(),
-    );
-    assert!(b.clean(), "{:?}", b.failure);
-    assert_eq!(b.fast_path_followed, Some(true));
-    let (sa, sb) = (&a.runs[0], &b.runs[0]);
-    assert_eq!((sa.kind, sb.kind), ("search", "search"));
-    assert_eq!(sb.cells, sa.cells);
-    let speed = |r: &twin::RunReport| r.cells as f64 * 0.18 / r.time_s;
-    assert!(speed(sb) > 0.4, "{} m/s", speed(sb));
-    assert!(speed(sa) < 0.3, "{} m/s", speed(sa));
-    assert!(b.peak_lateral_mu_g < quick.robot.grip_margin);
-    assert_eq!(b.mcu.stalls, 0);
+    let slow = scene::load(&root.join("scenes/sprint.ron")).unwrap();
+    let (slow, quick) = search_speeds(&slow, &quick);
+    assert!(quick > 0.4, "{quick} m/s");
+    assert!(slow < 0.3, "{slow} m/s");
 }
 
 #[test]
@@ -141,22 +148,8 @@ fn the_default_race_profile_sprints_its_search_and_keeps_its_place() {
     assert_eq!(race.scene.profile, "race");
     let root = mousetwin_tests::repo_root();
     let cruise = scene::load(&root.join("scenes/sprint-search.ron")).unwrap();
-    let (a, b) = (twin::run(&cruise).unwrap(), twin::run(&race).unwrap());
-    assert!(b.clean(), "{:?}", b.failure);
-    assert_eq!(b.fast_path_followed, Some(true));
-    let (sa, sb) = (&a.runs[0], &b.runs[0]);
-    assert_eq!((sa.kind, sb.kind), ("search", "search"));
-    assert_eq!(sb.cells, sa.cells);
-    let speed = |r: &twin::RunReport| r.cells as f64 * 0.18 / r.time_s;
-    assert!(
-        speed(sb) > 1.1 * speed(sa),
-        "{} against {} m/s",
-        speed(sb),
-        speed(sa)
-    );
-    assert!(b.peak_lateral_mu_g < race.robot.grip_margin);
-    assert_eq!(b.mislocalised_s, None);
-    assert_eq!(b.mcu.stalls, 0);
+    let (cruise, sprint) = search_speeds(&cruise, &race);
+    assert!(sprint > 1.1 * cruise, "{sprint} against {cruise} m/s");
 }
 
 #[test]
