@@ -105,7 +105,7 @@ fn the_sprint_profile_sprints_its_straights_cleanly_inside_the_grip_margin() {
 
 /// `quick` and `slow` both searched, `quick` checked: clean, its fast run
 /// on the plan, the same cells to the goal as `slow`, inside the grip
-/// margin, no stall. Their search speeds, m/s (slow, quick).
+/// margin, no stall, never lost. Their search speeds, m/s (slow, quick).
 fn search_speeds(slow: &scene::Loaded, quick: &scene::Loaded) -> (f64, f64) {
     let (a, b) = (twin::run(slow).unwrap(), twin::run(quick).unwrap());
     assert!(b.clean(), "{:?}", b.failure);

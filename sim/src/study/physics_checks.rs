@@ -992,16 +992,14 @@ pub fn sprint_drift(robot: &Robot, f: &FirmwareParams) -> Option<SprintDrift> {
     let top = table.index_for(cfg.timer_hz, f.search_sprint_speed as u32);
     let hz = cfg.timer_hz as f64;
     let step = robot.step_m();
-    let cell_steps = (0.18 / step).round() as u32;
+    let cell_steps = (crate::physics::world::CELL_M / step).round() as u32;
     // Up from rest at the search's acceleration to the entry's speed.
     let beta = cfg.search_accel as f64;
     let rate = hz / table.count(entry) as f64;
-    let mut train = Vec::new();
-    let mut t = 0.0;
-    for n in 1..=(rate * rate / (2.0 * beta)) as usize {
-        t = (2.0 * n as f64 / beta).sqrt();
-        train.push(t);
-    }
+    let mut train: Vec<f64> = ramp(beta, rate, 0.0)
+        .take((rate * rate / (2.0 * beta)) as usize)
+        .collect();
+    let mut t = train.last().copied().unwrap_or(0.0);
     let leg = |steps: u32, top: u16| Leg {
         steps,
         forward: true,
